@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.20)
+project(ctvdb VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(CTVDB_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# TBB's config must come first: FindOpenVDB defines TBB::tbb itself otherwise.
+find_package(TBB 2021 CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+add_compile_definitions(CTVDB_VERSION="${PROJECT_VERSION}")
+
+# io/: file formats. No OpenVDB in its headers except vdb_*.h, no GL, no ImGui.
+file(GLOB CTVDB_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(ctvdb_io STATIC ${CTVDB_IO_SOURCES})
+target_include_directories(ctvdb_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ctvdb_io PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE ZLIB::ZLIB TIFF::TIFF PNG::PNG PkgConfig::XXHASH OpenVDB::openvdb)
+
+# sparse/: OpenVDB trees and the parallel algorithms on them.
+file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
+add_library(ctvdb_sparse STATIC ${CTVDB_SPARSE_SOURCES})
+target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH)
+
+# bench/: benchmarks, run through `ctvdb bench`.
+file(GLOB CTVDB_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+add_library(ctvdb_bench STATIC ${CTVDB_BENCH_SOURCES})
+target_link_libraries(ctvdb_bench PUBLIC ctvdb_sparse CLI11::CLI11)
+
+# ui/: the command line (and later the viewer).
+file(GLOB CTVDB_CLI_SOURCES CONFIGURE_DEPENDS ui/cli/*.cpp)
+add_executable(ctvdb ${CTVDB_CLI_SOURCES})
+target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_sparse CLI11::CLI11 TBB::tbb)
+
+if(CTVDB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB CTVDB_IO_TESTS CONFIGURE_DEPENDS tests/io/*_test.cpp)
+  add_executable(ctvdb_io_tests ${CTVDB_IO_TESTS} tests/test_support.cpp)
+  target_link_libraries(ctvdb_io_tests PRIVATE ctvdb_io GTest::gtest_main TIFF::TIFF ZLIB::ZLIB)
+  target_compile_definitions(ctvdb_io_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(ctvdb_io_tests DISCOVERY_TIMEOUT 60)
+
+  file(GLOB CTVDB_SPARSE_TESTS CONFIGURE_DEPENDS tests/sparse/*_test.cpp)
+  add_executable(ctvdb_sparse_tests ${CTVDB_SPARSE_TESTS} tests/test_support.cpp)
+  target_link_libraries(ctvdb_sparse_tests PRIVATE ctvdb_sparse GTest::gtest_main)
+  target_compile_definitions(ctvdb_sparse_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(ctvdb_sparse_tests DISCOVERY_TIMEOUT 60)
+
+  file(GLOB CTVDB_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
+  add_executable(ctvdb_cli_tests ${CTVDB_CLI_TESTS} tests/test_support.cpp)
+  target_link_libraries(ctvdb_cli_tests PRIVATE ctvdb_io GTest::gtest_main)
+  target_compile_definitions(ctvdb_cli_tests PRIVATE
+    CTVDB_EXE="$<TARGET_FILE:ctvdb>" CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    CTVDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(ctvdb_cli_tests ctvdb)
+  gtest_discover_tests(ctvdb_cli_tests DISCOVERY_TIMEOUT 60)
+endif()

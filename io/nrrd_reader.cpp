@@ -1,0 +1,8 @@
+// Placeholder until the reader lands.
+#include "io/nrrd_reader.h"
+
+#include "io/input_error.h"
+
+namespace ctvdb::io {
+SliceSourcePtr openNrrd(const std::string& path) { throw InputError(path, "this format is not implemented yet"); }
+}  // namespace ctvdb::io

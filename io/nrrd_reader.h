@@ -1,0 +1,12 @@
+// NRRD .nrrd (attached) or .nhdr (detached data file). Encodings raw and gzip (streamed). Spacings, space directions (axis-aligned), space origin.
+#pragma once
+#include <string>
+
+#include "io/slice_source.h"
+
+namespace ctvdb::io {
+
+// Throws InputError naming the file and the problem.
+SliceSourcePtr openNrrd(const std::string& path);
+
+}  // namespace ctvdb::io

@@ -1,0 +1,12 @@
+// TIFF stacks, 8- and 16-bit greyscale (and 32-bit float): PATH is a folder of slice files (sorted by name, natural order) or one multi-page .tif/.tiff file. Read with libtiff, slice by slice.
+#pragma once
+#include <string>
+
+#include "io/slice_source.h"
+
+namespace ctvdb::io {
+
+// Throws InputError naming the file and the problem.
+SliceSourcePtr openTiffStack(const std::string& path);
+
+}  // namespace ctvdb::io

@@ -1,0 +1,8 @@
+// Placeholder until the reader lands.
+#include "io/vgi_reader.h"
+
+#include "io/input_error.h"
+
+namespace ctvdb::io {
+SliceSourcePtr openVgi(const std::string& path) { throw InputError(path, "this format is not implemented yet"); }
+}  // namespace ctvdb::io
