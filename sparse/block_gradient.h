@@ -1,0 +1,148 @@
+// Central-difference gradients over one 8^3 block, with a one-voxel apron gathered from the six
+// face neighbours. Indices outside the scan are clamped to the border voxel, and each component
+// is divided by twice the spacing (world units), exactly as the histogram definition says:
+//   g = |((v[x+1]-v[x-1])/(2 sx), (v[y+1]-v[y-1])/(2 sy), (v[z+1]-v[z-1])/(2 sz))|
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "sparse/block_table.h"
+
+namespace ctvdb::sparse {
+
+// Divides by 2*spacing. Where 2*spacing is a power of two the division is a multiplication by its
+// reciprocal, which gives the same bits and is faster.
+struct GradientScale {
+  explicit GradientScale(const std::array<double, 3>& spacing) {
+    exactReciprocal = true;
+    for (int a = 0; a < 3; ++a) {
+      twice[a] = 2.0 * spacing[a];
+      reciprocal[a] = 1.0 / twice[a];
+      int e = 0;
+      if (std::frexp(twice[a], &e) != 0.5) exactReciprocal = false;
+    }
+  }
+  double twice[3];
+  double reciprocal[3];
+  bool exactReciprocal;
+};
+
+// The block's voxels in a 10^3 array (x slowest, z fastest, like a leaf), apron included.
+template <typename W>
+struct PaddedBlock {
+  static constexpr int kSide = 10;
+  static int at(int x, int y, int z) { return (x * kSide + y) * kSide + z; }
+  W v[kSide * kSide * kSide];
+  int extent[3];  // in-scan voxels of the block along each axis, 1..8
+};
+
+// Maps padded coordinate a in [0, extent+1] along one axis to (neighbour block offset, local index).
+inline void apronSource(std::int64_t blockOrigin, int a, std::int64_t dim, int* blockOffset, int* local) {
+  std::int64_t g = blockOrigin + a - 1;
+  g = std::clamp<std::int64_t>(g, 0, dim - 1);
+  *blockOffset = static_cast<int>((g >> 3) - (blockOrigin >> 3));
+  *local = static_cast<int>(g & 7);
+}
+
+template <typename TreeT, typename W>
+void gatherPadded(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz, PaddedBlock<W>& p) {
+  using Table = BlockTable<TreeT>;
+  const std::int64_t b[3] = {bx, by, bz};
+  const auto& dims = table.dims();
+  for (int a = 0; a < 3; ++a) p.extent[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - b[a] * 8));
+  const int wx = p.extent[0], wy = p.extent[1], wz = p.extent[2];
+  const auto& self = table.at(bx, by, bz);
+  if (self.leaf) {
+    const auto* data = self.leaf->buffer().data();
+    for (int x = 0; x < wx; ++x)
+      for (int y = 0; y < wy; ++y) {
+        W* dst = &p.v[PaddedBlock<W>::at(x + 1, y + 1, 1)];
+        const auto* src = data + ((x << 6) | (y << 3));
+        for (int z = 0; z < wz; ++z) dst[z] = static_cast<W>(src[z]);
+      }
+  } else {
+    const W c = static_cast<W>(self.value);
+    for (int x = 0; x < wx; ++x)
+      for (int y = 0; y < wy; ++y)
+        for (int z = 0; z < wz; ++z) p.v[PaddedBlock<W>::at(x + 1, y + 1, z + 1)] = c;
+  }
+  // The six faces of the apron.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      const int a = side == 0 ? 0 : p.extent[axis] + 1;
+      int off = 0, local = 0;
+      apronSource(b[axis] * 8, a, dims[axis], &off, &local);
+      std::int64_t nb[3] = {bx, by, bz};
+      nb[axis] += off;
+      const auto& e = table.at(nb[0], nb[1], nb[2]);
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      for (int i = 0; i < p.extent[u]; ++i)
+        for (int j = 0; j < p.extent[w]; ++j) {
+          int src[3], dst[3];
+          src[axis] = local;
+          dst[axis] = a;
+          src[u] = i;
+          dst[u] = i + 1;
+          src[w] = j;
+          dst[w] = j + 1;
+          p.v[PaddedBlock<W>::at(dst[0], dst[1], dst[2])] = static_cast<W>(Table::voxel(e, src[0], src[1], src[2]));
+        }
+    }
+  }
+}
+
+// True when the block and its six face neighbours (those inside the scan) hold one constant
+// value, so every gradient in the block is exactly zero.
+template <typename TreeT>
+bool isFlatBlock(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz) {
+  const auto& self = table.at(bx, by, bz);
+  if (self.leaf) return false;
+  const std::int64_t n[6][3] = {{bx - 1, by, bz}, {bx + 1, by, bz}, {bx, by - 1, bz},
+                                {bx, by + 1, bz}, {bx, by, bz - 1}, {bx, by, bz + 1}};
+  for (const auto& c : n) {
+    if (!table.inside(c[0], c[1], c[2])) continue;
+    const auto& e = table.at(c[0], c[1], c[2]);
+    if (e.leaf || !(e.value == self.value)) return false;
+  }
+  return true;
+}
+
+template <typename T>
+using GatherType = std::conditional_t<std::is_integral_v<T>, std::int32_t, double>;
+
+// Visits block (bx,by,bz): onFlat(value, voxelCount) when the block is flat, otherwise
+// onVoxel(value, gradientMagnitude) for each of its voxels inside the scan.
+template <typename TreeT, typename FlatFn, typename VoxelFn>
+void visitBlockGradients(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz,
+                         const GradientScale& scale, PaddedBlock<GatherType<typename TreeT::ValueType>>& p,
+                         FlatFn&& onFlat, VoxelFn&& onVoxel) {
+  using W = GatherType<typename TreeT::ValueType>;
+  if (isFlatBlock(table, bx, by, bz)) {
+    const auto& dims = table.dims();
+    const std::int64_t count = std::min<std::int64_t>(8, dims[0] - bx * 8) * std::min<std::int64_t>(8, dims[1] - by * 8) *
+                               std::min<std::int64_t>(8, dims[2] - bz * 8);
+    onFlat(table.at(bx, by, bz).value, count);
+    return;
+  }
+  gatherPadded(table, bx, by, bz, p);
+  constexpr int sx = PaddedBlock<W>::kSide * PaddedBlock<W>::kSide, sy = PaddedBlock<W>::kSide;
+  auto run = [&](auto divide) {
+    for (int x = 1; x <= p.extent[0]; ++x)
+      for (int y = 1; y <= p.extent[1]; ++y) {
+        const W* c = &p.v[PaddedBlock<W>::at(x, y, 0)];
+        for (int z = 1; z <= p.extent[2]; ++z) {
+          const double gx = divide(static_cast<double>(c[z + sx] - c[z - sx]), 0);
+          const double gy = divide(static_cast<double>(c[z + sy] - c[z - sy]), 1);
+          const double gz = divide(static_cast<double>(c[z + 1] - c[z - 1]), 2);
+          onVoxel(c[z], std::sqrt(gx * gx + gy * gy + gz * gz));
+        }
+      }
+  };
+  if (scale.exactReciprocal) run([&](double d, int a) { return d * scale.reciprocal[a]; });
+  else run([&](double d, int a) { return d / scale.twice[a]; });
+}
+
+}  // namespace ctvdb::sparse

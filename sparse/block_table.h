@@ -1,0 +1,86 @@
+// A dense table over the scan's 8^3 blocks: for each block, its leaf node or its constant value
+// (a tile or the background). Algorithms that walk the scan block by block, and need a block's
+// neighbours, use it instead of tree lookups. 16 bytes a block: 128 MB for a 2048^2 x 1000 scan.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <openvdb/openvdb.h>
+#include <tbb/parallel_for.h>
+
+#include "io/scan_info.h"
+
+namespace ctvdb::sparse {
+
+template <typename TreeT>
+class BlockTable {
+ public:
+  using LeafT = typename TreeT::LeafNodeType;
+  using ValueT = typename TreeT::ValueType;
+  struct Entry {
+    const LeafT* leaf = nullptr;  // null: the whole block holds `value`
+    ValueT value{};
+  };
+
+  BlockTable(const TreeT& tree, const std::array<std::int64_t, 3>& dims) : dims_(dims) {
+    for (int a = 0; a < 3; ++a) blocks_[a] = (dims[a] + 7) / 8;
+    entries_.assign(static_cast<std::size_t>(blocks_[0] * blocks_[1] * blocks_[2]), Entry{nullptr, tree.background()});
+    // Tiles above leaf level (constant regions of 8^3 and larger).
+    auto tile = tree.cbeginValueAll();
+    tile.setMaxDepth(TreeT::ValueAllCIter::LEAF_DEPTH - 1);
+    for (; tile; ++tile) {
+      if (tile.getValue() == tree.background()) continue;
+      const openvdb::CoordBBox box = tile.getBoundingBox();
+      forBlocksIn(box, [&](Entry& e) { e = Entry{nullptr, tile.getValue()}; });
+    }
+    std::vector<const LeafT*> leaves;
+    leaves.reserve(tree.leafCount());
+    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) leaves.push_back(leaf.getLeaf());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const openvdb::Coord o = leaves[i]->origin();
+        if (!inside(o.x() >> 3, o.y() >> 3, o.z() >> 3)) continue;
+        entries_[index(o.x() >> 3, o.y() >> 3, o.z() >> 3)].leaf = leaves[i];
+      }
+    });
+  }
+
+  const std::array<std::int64_t, 3>& blocks() const { return blocks_; }
+  const std::array<std::int64_t, 3>& dims() const { return dims_; }
+  std::int64_t size() const { return static_cast<std::int64_t>(entries_.size()); }
+  bool inside(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+    return bx >= 0 && by >= 0 && bz >= 0 && bx < blocks_[0] && by < blocks_[1] && bz < blocks_[2];
+  }
+  std::int64_t index(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+    return (bz * blocks_[1] + by) * blocks_[0] + bx;
+  }
+  const Entry& at(std::int64_t bx, std::int64_t by, std::int64_t bz) const { return entries_[index(bx, by, bz)]; }
+  const Entry& at(std::int64_t i) const { return entries_[i]; }
+  std::array<std::int64_t, 3> coords(std::int64_t i) const {
+    return {i % blocks_[0], (i / blocks_[0]) % blocks_[1], i / (blocks_[0] * blocks_[1])};
+  }
+  // The value of voxel (x, y, z) of a block entry, local coordinates in [0, 8).
+  static ValueT voxel(const Entry& e, int x, int y, int z) {
+    return e.leaf ? e.leaf->buffer().data()[(x << 6) | (y << 3) | z] : e.value;
+  }
+
+ private:
+  template <typename F>
+  void forBlocksIn(const openvdb::CoordBBox& box, F&& f) {
+    const std::int64_t lo[3] = {std::max<std::int64_t>(0, box.min().x() >> 3), std::max<std::int64_t>(0, box.min().y() >> 3),
+                                std::max<std::int64_t>(0, box.min().z() >> 3)};
+    const std::int64_t hi[3] = {std::min<std::int64_t>(blocks_[0] - 1, box.max().x() >> 3),
+                                std::min<std::int64_t>(blocks_[1] - 1, box.max().y() >> 3),
+                                std::min<std::int64_t>(blocks_[2] - 1, box.max().z() >> 3)};
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x) f(entries_[index(x, y, z)]);
+  }
+
+  std::array<std::int64_t, 3> dims_;
+  std::array<std::int64_t, 3> blocks_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace ctvdb::sparse

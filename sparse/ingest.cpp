@@ -1,0 +1,236 @@
+#include "sparse/ingest.h"
+
+#include <tbb/parallel_for.h>
+#include <xxhash.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <future>
+#include <limits>
+#include <vector>
+
+#include "io/input_error.h"
+#include "sparse/volume_grid.h"
+
+namespace ctvdb::sparse {
+namespace {
+
+constexpr int kLeafDim = 8;
+
+StorageType storageFor(io::VoxelType type) {
+  switch (type) {
+    case io::VoxelType::UInt8: return StorageType::UInt8;
+    case io::VoxelType::Int16:
+    case io::VoxelType::UInt16: return StorageType::UInt16;
+    case io::VoxelType::Float32: return StorageType::Float;
+  }
+  return StorageType::UInt16;
+}
+
+double offsetFor(io::VoxelType type) { return type == io::VoxelType::Int16 ? 32768.0 : 0.0; }
+
+// The outcome of one 8^3 block of a slab.
+template <typename LeafT>
+struct BlockResult {
+  enum Kind { Background, Tile, Leaf } kind = Background;
+  typename LeafT::ValueType tileValue{};
+  std::unique_ptr<LeafT> leaf;
+  double minValue = std::numeric_limits<double>::infinity();
+  double maxValue = -std::numeric_limits<double>::infinity();
+  std::int64_t nonFinite = 0;
+  std::int64_t firstNonFinite = -1;  // linear index in the scan
+};
+
+template <typename SrcT, typename GridT>
+class SlabBuilder {
+ public:
+  using ValueT = typename GridT::ValueType;
+  using LeafT = typename GridT::TreeType::LeafNodeType;
+
+  SlabBuilder(const io::ScanInfo& scan, double offset, ValueT background, std::optional<double> airBelow)
+      : scan_(scan), offset_(offset), background_(background), airBelow_(airBelow) {}
+
+  // Builds block (bx, by) of the slab whose first slice is z0 and which holds nz slices.
+  void build(const SrcT* slab, std::int64_t z0, std::int64_t nz, std::int64_t bx, std::int64_t by,
+             BlockResult<LeafT>& out) const {
+    const std::int64_t nx = scan_.dims[0], ny = scan_.dims[1];
+    const std::int64_t x0 = bx * kLeafDim, y0 = by * kLeafDim;
+    const int wx = static_cast<int>(std::min<std::int64_t>(kLeafDim, nx - x0));
+    const int wy = static_cast<int>(std::min<std::int64_t>(kLeafDim, ny - y0));
+    const int wz = static_cast<int>(nz);
+    const bool full = wx == kLeafDim && wy == kLeafDim && wz == kLeafDim;
+
+    ValueT values[512];
+    std::fill(values, values + 512, background_);
+    bool constant = true;
+    ValueT first{};
+    bool haveFirst = false;
+    for (int z = 0; z < wz; ++z)
+      for (int y = 0; y < wy; ++y) {
+        const SrcT* row = slab + (static_cast<std::int64_t>(z) * ny + (y0 + y)) * nx + x0;
+        for (int x = 0; x < wx; ++x) {
+          double v = static_cast<double>(row[x]);
+          if constexpr (std::is_floating_point_v<SrcT>) {
+            if (!std::isfinite(v)) {
+              if (out.nonFinite++ == 0) out.firstNonFinite = ((z0 + z) * ny + (y0 + y)) * nx + (x0 + x);
+              v = 0.0;
+            }
+          }
+          if (airBelow_ && v < *airBelow_) v = static_cast<double>(background_) - offset_;
+          out.minValue = std::min(out.minValue, v);
+          out.maxValue = std::max(out.maxValue, v);
+          const ValueT stored = static_cast<ValueT>(v + offset_);
+          values[(x << 6) | (y << 3) | z] = stored;
+          if (!haveFirst) {
+            first = stored;
+            haveFirst = true;
+          } else if (stored != first) {
+            constant = false;
+          }
+        }
+      }
+    if (constant && first == background_) {
+      out.kind = BlockResult<LeafT>::Background;
+      return;
+    }
+    if (constant && full) {
+      out.kind = BlockResult<LeafT>::Tile;
+      out.tileValue = first;
+      return;
+    }
+    out.kind = BlockResult<LeafT>::Leaf;
+    auto leaf = std::make_unique<LeafT>(openvdb::Coord(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(z0)),
+                                        background_, false);
+    std::memcpy(leaf->buffer().data(), values, sizeof(values));
+    if (full) {
+      leaf->setValuesOn();
+    } else {
+      for (int x = 0; x < wx; ++x)
+        for (int y = 0; y < wy; ++y)
+          for (int z = 0; z < wz; ++z) leaf->setValueOn(static_cast<openvdb::Index>((x << 6) | (y << 3) | z));
+    }
+    out.leaf = std::move(leaf);
+  }
+
+ private:
+  io::ScanInfo scan_;
+  double offset_;
+  ValueT background_;
+  std::optional<double> airBelow_;
+};
+
+template <typename SrcT, typename GridT>
+Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
+  using LeafT = typename GridT::TreeType::LeafNodeType;
+  using ValueT = typename GridT::ValueType;
+  const io::ScanInfo& scan = source.info();
+  io::validateScanInfo(source.path(), scan);
+  const double offset = offsetFor(scan.type);
+  const ValueT background = static_cast<ValueT>(defaultBackground(scan.type) + offset);
+
+  auto grid = GridT::create(background);
+  grid->setName("density");
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  auto xform = openvdb::math::Transform::createLinearTransform(openvdb::math::Mat4d::identity());
+  xform->preScale(openvdb::Vec3d(scan.spacing[0], scan.spacing[1], scan.spacing[2]));
+  xform->postTranslate(openvdb::Vec3d(scan.origin[0], scan.origin[1], scan.origin[2]));
+  grid->setTransform(xform);
+
+  const std::int64_t nbx = (scan.dims[0] + 7) / 8, nby = (scan.dims[1] + 7) / 8, nbz = (scan.dims[2] + 7) / 8;
+  const std::size_t slabVoxels = static_cast<std::size_t>(scan.sliceVoxels() * kLeafDim);
+  // Two slab buffers: the next slab is read while this one is built.
+  std::vector<SrcT> buffers[2] = {std::vector<SrcT>(slabVoxels), std::vector<SrcT>(slabVoxels)};
+  std::vector<BlockResult<LeafT>> blocks(static_cast<std::size_t>(nbx * nby));
+  SlabBuilder<SrcT, GridT> builder(scan, offset, background, options.airBelow);
+
+  XXH3_state_t* hash = XXH3_createState();
+  XXH3_64bits_reset(hash);
+  XXH3_64bits_update(hash, &scan.dims, sizeof(scan.dims));
+  const int typeCode = static_cast<int>(scan.type);
+  XXH3_64bits_update(hash, &typeCode, sizeof(typeCode));
+  if (options.airBelow) XXH3_64bits_update(hash, &*options.airBelow, sizeof(double));
+
+  auto readSlab = [&](std::int64_t bz, std::vector<SrcT>& buf) {
+    const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
+    source.readSlices(z0, nz, buf.data());
+  };
+
+  double minValue = std::numeric_limits<double>::infinity(), maxValue = -minValue;
+  std::int64_t nonFinite = 0, firstNonFinite = -1;
+  auto acc = grid->getAccessor();
+  if (progress) progress->start("Reading scan");
+  readSlab(0, buffers[0]);
+  for (std::int64_t bz = 0; bz < nbz; ++bz) {
+    std::vector<SrcT>& slab = buffers[bz % 2];
+    std::future<void> next;
+    if (bz + 1 < nbz) next = std::async(std::launch::async, readSlab, bz + 1, std::ref(buffers[(bz + 1) % 2]));
+    const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
+    XXH3_64bits_update(hash, slab.data(), static_cast<std::size_t>(nz * scan.sliceVoxels()) * sizeof(SrcT));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbx * nby, 16), [&](const auto& r) {
+      for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+        blocks[b] = BlockResult<LeafT>();
+        builder.build(slab.data(), z0, nz, b % nbx, b / nbx, blocks[b]);
+      }
+    });
+    // Insert in block order, so the tree does not depend on the thread count.
+    for (auto& block : blocks) {
+      minValue = std::min(minValue, block.minValue);
+      maxValue = std::max(maxValue, block.maxValue);
+      if (block.nonFinite && firstNonFinite < 0) firstNonFinite = block.firstNonFinite;
+      nonFinite += block.nonFinite;
+      if (block.kind == BlockResult<LeafT>::Leaf) acc.addLeaf(block.leaf.release());
+      else if (block.kind == BlockResult<LeafT>::Tile) {
+        const std::size_t b = static_cast<std::size_t>(&block - blocks.data());
+        acc.addTile(1, openvdb::Coord(static_cast<int>((b % nbx) * 8), static_cast<int>((b / nbx) * 8), static_cast<int>(z0)),
+                    block.tileValue, true);
+      }
+    }
+    if (next.valid()) next.get();
+    if (progress && progress->wasInterrupted(io::percentOf(bz + 1, nbz))) {
+      XXH3_freeState(hash);
+      throw io::Cancelled();
+    }
+  }
+  if (progress) progress->end();
+  const std::uint64_t contentHash = XXH3_64bits_digest(hash);
+  XXH3_freeState(hash);
+
+  if (nonFinite > 0) {
+    const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
+    throw io::InputError(source.path(), std::to_string(nonFinite) + " voxels are NaN or Inf; the first is at (" +
+                                            std::to_string(firstNonFinite % nx) + ", " +
+                                            std::to_string((firstNonFinite / nx) % ny) + ", " +
+                                            std::to_string(firstNonFinite / (nx * ny)) + ")");
+  }
+
+  auto impl = std::make_shared<Volume::Impl>();
+  impl->grid = grid;
+  VolumeInfo& info = impl->info;
+  info.scan = scan;
+  info.storage = storageFor(scan.type);
+  info.offset = offset;
+  info.minValue = minValue;
+  info.maxValue = maxValue;
+  info.airBelow = options.airBelow;
+  info.contentHash = contentHash;
+  info.sourcePath = source.path();
+  return Volume(impl);
+}
+
+}  // namespace
+
+double defaultBackground(io::VoxelType) { return 0.0; }
+
+Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
+  initializeGrids();
+  switch (source.info().type) {
+    case io::VoxelType::UInt8: return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress);
+    case io::VoxelType::Int16: return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress);
+    case io::VoxelType::UInt16: return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress);
+    case io::VoxelType::Float32: return ingestTyped<float, FloatGrid>(source, options, progress);
+  }
+  throw io::InputError(source.path(), "unsupported voxel type");
+}
+
+}  // namespace ctvdb::sparse

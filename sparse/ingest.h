@@ -1,0 +1,23 @@
+// Builds a Volume from a SliceSource, slab by slab (8 slices, one leaf thick): each slab's 8^3
+// blocks become leaves, tiles or nothing in parallel, so the scan is never held densely.
+#pragma once
+#include <optional>
+
+#include "io/progress.h"
+#include "io/slice_source.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::sparse {
+
+struct IngestOptions {
+  // Values below this (as read) are clamped to the background. Lossy; info() records it.
+  std::optional<double> airBelow;
+};
+
+// Throws io::InputError for bad data (truncation, NaN or Inf in float scans) and io::Cancelled.
+Volume ingest(io::SliceSource& source, const IngestOptions& options = {}, io::Interrupter* progress = nullptr);
+
+// The background used for a scan of this type, as a value as read (0 for all types).
+double defaultBackground(io::VoxelType type);
+
+}  // namespace ctvdb::sparse

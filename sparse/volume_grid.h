@@ -1,0 +1,27 @@
+// The grid behind a Volume, for sparse/ and gpu/ algorithms.
+#pragma once
+#include <stdexcept>
+
+#include "sparse/grid_types.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::sparse {
+
+struct Volume::Impl {
+  openvdb::GridBase::Ptr grid;
+  VolumeInfo info;
+};
+
+// Calls f(grid) with the typed grid (UInt8Grid, UInt16Grid or FloatGrid) and returns its result.
+template <typename F>
+decltype(auto) visitGrid(const Volume& volume, F&& f) {
+  const auto& impl = volume.impl();
+  switch (impl.info.storage) {
+    case StorageType::UInt8: return f(static_cast<const UInt8Grid&>(*impl.grid));
+    case StorageType::UInt16: return f(static_cast<const UInt16Grid&>(*impl.grid));
+    case StorageType::Float: return f(static_cast<const FloatGrid&>(*impl.grid));
+  }
+  throw std::logic_error("unknown storage type");
+}
+
+}  // namespace ctvdb::sparse
