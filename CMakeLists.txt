@@ -42,15 +42,19 @@ file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
 add_library(ctvdb_sparse STATIC ${CTVDB_SPARSE_SOURCES})
 target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH)
 
+# ui/cli: the command line's subcommands (and later the viewer in ui/).
+file(GLOB CTVDB_CLI_SOURCES CONFIGURE_DEPENDS ui/cli/*.cpp)
+list(REMOVE_ITEM CTVDB_CLI_SOURCES ${PROJECT_SOURCE_DIR}/ui/cli/main.cpp)
+add_library(ctvdb_cli STATIC ${CTVDB_CLI_SOURCES})
+target_link_libraries(ctvdb_cli PUBLIC ctvdb_sparse CLI11::CLI11)
+
 # bench/: benchmarks, run through `ctvdb bench`.
 file(GLOB CTVDB_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 add_library(ctvdb_bench STATIC ${CTVDB_BENCH_SOURCES})
-target_link_libraries(ctvdb_bench PUBLIC ctvdb_sparse CLI11::CLI11)
+target_link_libraries(ctvdb_bench PUBLIC ctvdb_cli)
 
-# ui/: the command line (and later the viewer).
-file(GLOB CTVDB_CLI_SOURCES CONFIGURE_DEPENDS ui/cli/*.cpp)
-add_executable(ctvdb ${CTVDB_CLI_SOURCES})
-target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_sparse CLI11::CLI11 TBB::tbb)
+add_executable(ctvdb ui/cli/main.cpp)
+target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_cli TBB::tbb)
 
 if(CTVDB_BUILD_TESTS)
   enable_testing()
