@@ -1,1 +1,48 @@
-int main() { return 0; }
+// ctvdb: an industrial CT workbench on OpenVDB trees. The command line.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "bench/bench_commands.h"
+#include "io/input_error.h"
+#include "io/progress.h"
+#include "ui/cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ctvdb " CTVDB_VERSION ": industrial CT scans in OpenVDB trees: pores, histograms, rendering"};
+  app.set_version_flag("--version", std::string("ctvdb ") + CTVDB_VERSION);
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "Worker threads (TBB's limit); default: all cores")->check(CLI::PositiveNumber);
+  std::unique_ptr<tbb::global_control> limit;
+  app.parse_complete_callback([&] {
+    if (threads > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  });
+  ctvdb::cli::addInfoCommand(app);
+  ctvdb::cli::addConvertCommand(app);
+  ctvdb::cli::addHistogramCommand(app);
+  ctvdb::cli::addPhantomCommand(app);
+  ctvdb::bench::addBenchCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const ctvdb::io::InputError& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return 2;
+  } catch (const ctvdb::io::OutputError& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return 3;
+  } catch (const ctvdb::io::Cancelled&) {
+    std::fprintf(stderr, "\ncancelled\n");
+    return 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,10 @@
+// `ctvdb bench ...`: speed and memory measurements, printed as tables or one JSON object.
+// Targets live here, never in timed tests.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace ctvdb::bench {
+
+void addBenchCommands(CLI::App& app);
+
+}  // namespace ctvdb::bench

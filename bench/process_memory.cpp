@@ -1,0 +1,27 @@
+#include "bench/process_memory.h"
+
+#include <cstdio>
+#include <cstring>
+
+namespace ctvdb::bench {
+namespace {
+std::int64_t statusField(const char* key) {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  std::int64_t kb = -1;
+  const std::size_t n = std::strlen(key);
+  while (std::fgets(line, sizeof(line), f))
+    if (std::strncmp(line, key, n) == 0) {
+      std::sscanf(line + n, " %lld", reinterpret_cast<long long*>(&kb));
+      break;
+    }
+  std::fclose(f);
+  return kb < 0 ? -1 : kb * 1024;
+}
+}  // namespace
+
+std::int64_t peakResidentBytes() { return statusField("VmHWM:"); }
+std::int64_t currentResidentBytes() { return statusField("VmRSS:"); }
+
+}  // namespace ctvdb::bench

@@ -1,0 +1,167 @@
+#include "sparse/vdb_file.h"
+
+#include <openvdb/io/File.h>
+
+#include <cmath>
+#include <sys/stat.h>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "sparse/volume_grid.h"
+
+namespace ctvdb::sparse {
+namespace {
+
+void addMetadata(openvdb::GridBase& grid, const VolumeInfo& info, bool asFloat) {
+  const auto& s = info.scan;
+  grid.insertMeta("ctvdb_version", openvdb::StringMetadata(CTVDB_VERSION));
+  grid.insertMeta("ctvdb_source_type", openvdb::StringMetadata(io::toString(s.type)));
+  grid.insertMeta("ctvdb_dims", openvdb::Vec3IMetadata(openvdb::Vec3i(int(s.dims[0]), int(s.dims[1]), int(s.dims[2]))));
+  grid.insertMeta("ctvdb_offset", openvdb::DoubleMetadata(asFloat ? 0.0 : info.offset));
+  grid.insertMeta("ctvdb_min", openvdb::DoubleMetadata(info.minValue));
+  grid.insertMeta("ctvdb_max", openvdb::DoubleMetadata(info.maxValue));
+  grid.insertMeta("ctvdb_content_hash", openvdb::StringMetadata(std::to_string(info.contentHash)));
+  grid.insertMeta("ctvdb_lossy_air_below",
+                  openvdb::DoubleMetadata(info.airBelow ? *info.airBelow : std::nan("")));
+  grid.insertMeta("units", openvdb::StringMetadata(s.units));
+  grid.insertMeta("ctvdb_source", openvdb::StringMetadata(info.sourcePath));
+}
+
+template <typename GridT>
+openvdb::FloatGrid::Ptr toFloatGrid(const GridT& grid, double offset) {
+  auto tree = std::make_shared<openvdb::FloatTree>(grid.tree(), static_cast<float>(grid.background() - offset),
+                                                   openvdb::TopologyCopy());
+  // Copy the values (TopologyCopy gave the structure; fill in each voxel and tile as read).
+  auto src = grid.tree().cbeginValueAll();
+  for (auto dst = tree->beginValueAll(); dst && src; ++dst, ++src)
+    dst.setValue(static_cast<float>(static_cast<double>(*src) - offset));
+  auto out = openvdb::FloatGrid::create(tree);
+  out->setTransform(grid.transform().copy());
+  out->setGridClass(openvdb::GRID_FOG_VOLUME);
+  return out;
+}
+
+template <typename T>
+T metaOr(const openvdb::GridBase& g, const char* key, T fallback) {
+  try {
+    return g.metaValue<T>(key);
+  } catch (const openvdb::Exception&) {
+    return fallback;
+  }
+}
+
+}  // namespace
+
+void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat) {
+  initializeGrids();
+  openvdb::GridBase::Ptr grid;
+  if (asFloat) {
+    grid = visitGrid(volume, [&](const auto& g) -> openvdb::GridBase::Ptr { return toFloatGrid(g, volume.info().offset); });
+  } else {
+    grid = volume.impl().grid->copyGrid();  // shallow: shares the tree
+  }
+  grid->setName("density");
+  addMetadata(*grid, volume.info(), asFloat);
+  io::AtomicFile out(path);
+  try {
+    openvdb::io::File file(out.tempPath());
+    file.setCompression(openvdb::io::COMPRESS_BLOSC);
+    file.write(openvdb::GridCPtrVec{grid});
+    file.close();
+  } catch (const std::exception& e) {
+    throw io::OutputError(path, std::string("cannot write: ") + e.what());
+  }
+  struct stat st {};
+  if (::stat(out.tempPath().c_str(), &st) != 0 || st.st_size == 0) throw io::OutputError(path, "write failed");
+  out.commitWritten();
+}
+
+Volume readVolumeVdb(const std::string& path) {
+  initializeGrids();
+  openvdb::GridBase::Ptr grid;
+  try {
+    openvdb::io::File file(path);
+    file.open(false);
+    openvdb::GridPtrVecPtr grids = file.getGrids();
+    file.close();
+    for (const auto& g : *grids)
+      if (g->getName() == "density") grid = g;
+    if (!grid)
+      for (const auto& g : *grids)
+        if (g->isType<openvdb::FloatGrid>()) {
+          grid = g;
+          break;
+        }
+    if (!grid) throw io::InputError(path, "no grid named \"density\" and no FloatGrid in the file");
+  } catch (const io::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw io::InputError(path, std::string("not a readable OpenVDB file: ") + e.what());
+  }
+
+  auto impl = std::make_shared<Volume::Impl>();
+  VolumeInfo& info = impl->info;
+  info.sourcePath = path;
+  info.sourceFormat = "OpenVDB";
+  const openvdb::Vec3d voxel = grid->voxelSize();
+  info.scan.spacing = {voxel[0], voxel[1], voxel[2]};
+  const openvdb::Vec3d origin = grid->indexToWorld(openvdb::Vec3d(0, 0, 0));
+  info.scan.origin = {origin[0], origin[1], origin[2]};
+  info.scan.units = metaOr<std::string>(*grid, "units", "mm");
+  if (grid->isType<UInt8Grid>()) info.storage = StorageType::UInt8;
+  else if (grid->isType<UInt16Grid>()) info.storage = StorageType::UInt16;
+  else if (grid->isType<openvdb::FloatGrid>()) info.storage = StorageType::Float;
+  else throw io::InputError(path, "unsupported grid type " + grid->type() + " for \"" + grid->getName() + "\"");
+
+  const openvdb::Vec3i dims = metaOr<openvdb::Vec3i>(*grid, "ctvdb_dims", openvdb::Vec3i(0, 0, 0));
+  if (dims[0] > 0) {
+    info.scan.dims = {dims[0], dims[1], dims[2]};
+    info.offset = metaOr<double>(*grid, "ctvdb_offset", 0.0);
+    info.minValue = metaOr<double>(*grid, "ctvdb_min", 0.0);
+    info.maxValue = metaOr<double>(*grid, "ctvdb_max", 0.0);
+    const auto type = io::parseVoxelType(metaOr<std::string>(*grid, "ctvdb_source_type", "float32"));
+    info.scan.type = type ? *type : io::VoxelType::Float32;
+    if (info.storage == StorageType::Float) info.scan.type = type ? *type : io::VoxelType::Float32;
+    const double air = metaOr<double>(*grid, "ctvdb_lossy_air_below", std::nan(""));
+    if (!std::isnan(air)) info.airBelow = air;
+    info.contentHash = std::stoull(metaOr<std::string>(*grid, "ctvdb_content_hash", "0"));
+    impl->grid = grid;
+  } else {
+    // A foreign FloatGrid: the scan is its active bounding box, moved to start at index 0.
+    auto fgrid = openvdb::gridPtrCast<openvdb::FloatGrid>(grid);
+    const openvdb::CoordBBox box = fgrid->evalActiveVoxelBoundingBox();
+    if (box.empty()) throw io::InputError(path, "the FloatGrid \"" + grid->getName() + "\" has no active voxels");
+    const openvdb::Coord d = box.dim();
+    info.scan.dims = {d.x(), d.y(), d.z()};
+    info.scan.type = io::VoxelType::Float32;
+    io::validateScanInfo(path, info.scan);
+    auto moved = openvdb::FloatGrid::create(fgrid->background());
+    auto acc = moved->getAccessor();
+    double lo = INFINITY, hi = -INFINITY;
+    const auto src = fgrid->getConstAccessor();
+    for (int z = box.min().z(); z <= box.max().z(); ++z)
+      for (int y = box.min().y(); y <= box.max().y(); ++y)
+        for (int x = box.min().x(); x <= box.max().x(); ++x) {
+          const float v = src.getValue(openvdb::Coord(x, y, z));
+          if (!std::isfinite(v)) throw io::InputError(path, "NaN or Inf at index (" + std::to_string(x) + ", " +
+                                                                std::to_string(y) + ", " + std::to_string(z) + ")");
+          lo = std::min<double>(lo, v);
+          hi = std::max<double>(hi, v);
+          if (v != fgrid->background()) acc.setValue(openvdb::Coord(x, y, z) - box.min(), v);
+        }
+    moved->tree().prune();
+    auto xform = fgrid->transform().copy();
+    xform->preTranslate(openvdb::Vec3d(box.min().x(), box.min().y(), box.min().z()));
+    moved->setTransform(xform);
+    const openvdb::Vec3d o = moved->indexToWorld(openvdb::Vec3d(0, 0, 0));
+    info.scan.origin = {o[0], o[1], o[2]};
+    info.minValue = lo;
+    info.maxValue = hi;
+    info.contentHash = std::hash<std::string>()(path) ^ static_cast<std::uint64_t>(moved->activeVoxelCount());
+    impl->grid = moved;
+  }
+  io::validateScanInfo(path, info.scan);
+  return Volume(impl);
+}
+
+}  // namespace ctvdb::sparse

@@ -1,0 +1,12 @@
+// The ctvdb subcommands. Each add* function registers one on the app.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace ctvdb::cli {
+
+void addInfoCommand(CLI::App& app);
+void addConvertCommand(CLI::App& app);
+void addHistogramCommand(CLI::App& app);
+void addPhantomCommand(CLI::App& app);
+
+}  // namespace ctvdb::cli

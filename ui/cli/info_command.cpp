@@ -1,0 +1,83 @@
+// ctvdb info SCAN [--json]: what the scan is and what the tree costs.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "ui/cli/commands.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::cli {
+namespace {
+
+nlohmann::json infoJson(const sparse::Volume& v) {
+  const auto& info = v.info();
+  const auto& s = info.scan;
+  nlohmann::json j;
+  j["path"] = info.sourcePath;
+  j["format"] = info.sourceFormat;
+  j["dims"] = {s.dims[0], s.dims[1], s.dims[2]};
+  j["type"] = io::toString(s.type);
+  j["stored_as"] = sparse::toString(info.storage);
+  j["offset"] = info.offset;
+  j["spacing"] = {s.spacing[0], s.spacing[1], s.spacing[2]};
+  j["origin"] = {s.origin[0], s.origin[1], s.origin[2]};
+  j["units"] = s.units;
+  j["min"] = info.minValue;
+  j["max"] = info.maxValue;
+  j["background"] = v.background();
+  j["blocks"] = v.blockCount();
+  j["leaves"] = v.leafCount();
+  j["tile_blocks"] = v.tileBlockCount();
+  j["active_leaves"] = v.leafCount() + v.tileBlockCount();
+  j["memory_bytes"] = v.memoryBytes();
+  j["dense_bytes"] = v.denseBytes();
+  j["lossy"] = v.lossy();
+  if (info.airBelow) j["air_below"] = *info.airBelow;
+  return j;
+}
+
+std::string megabytes(std::int64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f MB", bytes / 1e6);
+  return buf;
+}
+
+void printHuman(const sparse::Volume& v) {
+  const auto& info = v.info();
+  const auto& s = info.scan;
+  std::printf("scan         %s (%s)\n", info.sourcePath.c_str(), info.sourceFormat.c_str());
+  std::printf("dims         %lld x %lld x %lld (%lld voxels)\n", (long long)s.dims[0], (long long)s.dims[1],
+              (long long)s.dims[2], (long long)s.voxelCount());
+  std::printf("type         %s, stored as %s", io::toString(s.type), sparse::toString(info.storage));
+  if (info.offset != 0) std::printf(" with offset %+g (lossless)", info.offset);
+  std::printf("\nspacing      %g %g %g %s\n", s.spacing[0], s.spacing[1], s.spacing[2], s.units.c_str());
+  std::printf("origin       %g %g %g\n", s.origin[0], s.origin[1], s.origin[2]);
+  std::printf("values       %g .. %g (background %g)\n", info.minValue, info.maxValue, v.background());
+  std::printf("blocks       %lld of 8^3: %lld leaves, %lld constant tiles, %lld background\n", (long long)v.blockCount(),
+              (long long)v.leafCount(), (long long)v.tileBlockCount(),
+              (long long)(v.blockCount() - v.leafCount() - v.tileBlockCount()));
+  std::printf("memory       %s in the tree, %s dense (%.2fx)\n", megabytes(v.memoryBytes()).c_str(),
+              megabytes(v.denseBytes()).c_str(), v.denseBytes() ? double(v.memoryBytes()) / v.denseBytes() : 0.0);
+  if (info.airBelow) std::printf("LOSSY        values below %g were clamped to the background (--air)\n", *info.airBelow);
+  else std::printf("lossless     yes\n");
+}
+
+}  // namespace
+
+void addInfoCommand(CLI::App& app) {
+  auto args = std::make_shared<ScanArgs>();
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("info", "Print a scan's dims, type, spacing, value range, leaves and memory");
+  addScanOptions(*cmd, *args);
+  cmd->add_flag("--json", *json, "Print one JSON object");
+  cmd->callback([args, json] {
+    const sparse::Volume v = loadVolume(*args);
+    if (*json) std::cout << infoJson(v).dump(2) << std::endl;
+    else printHuman(v);
+  });
+}
+
+}  // namespace ctvdb::cli

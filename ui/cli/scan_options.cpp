@@ -1,0 +1,49 @@
+#include "ui/cli/scan_options.h"
+
+#include <cstdlib>
+#include <unistd.h>
+
+#include "io/input_error.h"
+
+namespace ctvdb::cli {
+
+void addScanOptions(CLI::App& command, ScanArgs& args) {
+  command.add_option("scan", args.path, "The scan: .raw, .mhd/.mha, .nrrd/.nhdr, .tif/.tiff or a folder of TIFF slices, .vgi, .vdb")
+      ->required();
+  auto* raw = command.add_option_group("raw", "For headerless raw files (a name like part_512x512x300_uint16.raw gives dims and type)");
+  raw->add_option("--dims", args.dims, "X Y Z")->expected(3);
+  raw->add_option("--type", args.type, "uint8|int16|uint16|float32");
+  raw->add_option("--spacing", args.spacing, "SX SY SZ in world units (mm)")->expected(3);
+  raw->add_option("--endian", args.endian, "little|big")->check(CLI::IsMember({"little", "big"}));
+  raw->add_option("--header-bytes", args.headerBytes, "Bytes to skip before the voxels")->check(CLI::NonNegativeNumber);
+  command.add_option("--air", args.air, "Clamp values below this to the background (lossy; info says so)");
+  command.add_flag("--no-cache", args.noCache, "Neither read nor write the analysis cache");
+}
+
+sparse::LoadOptions loadOptions(const ScanArgs& args) {
+  sparse::LoadOptions o;
+  if (!args.dims.empty()) o.raw.dims = std::array<std::int64_t, 3>{args.dims[0], args.dims[1], args.dims[2]};
+  if (!args.type.empty()) {
+    o.raw.type = io::parseVoxelType(args.type);
+    if (!o.raw.type) throw io::InputError(args.path, "unsupported voxel type \"" + args.type + "\" (uint8, int16, uint16, float32)");
+  }
+  if (!args.spacing.empty()) o.raw.spacing = {args.spacing[0], args.spacing[1], args.spacing[2]};
+  o.raw.endian = args.endian == "big" ? io::Endian::Big : io::Endian::Little;
+  o.raw.headerBytes = args.headerBytes;
+  o.ingest.airBelow = args.air;
+  return o;
+}
+
+bool progressEnabled() {
+  const char* quiet = std::getenv("CTVDB_QUIET");
+  return !(quiet && *quiet && std::string(quiet) != "0") && ::isatty(2);
+}
+
+sparse::Volume loadVolume(const ScanArgs& args) {
+  io::ProgressBar progress(progressEnabled());
+  return sparse::loadScan(args.path, loadOptions(args), &progress);
+}
+
+sparse::ScanCache scanCache(const ScanArgs& args) { return sparse::ScanCache(!args.noCache); }
+
+}  // namespace ctvdb::cli
