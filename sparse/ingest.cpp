@@ -177,7 +177,8 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
     for (auto& block : blocks) {
       minValue = std::min(minValue, block.minValue);
       maxValue = std::max(maxValue, block.maxValue);
-      if (block.nonFinite && firstNonFinite < 0) firstNonFinite = block.firstNonFinite;
+      if (block.nonFinite && (firstNonFinite < 0 || block.firstNonFinite < firstNonFinite))
+        firstNonFinite = block.firstNonFinite;
       nonFinite += block.nonFinite;
       if (block.kind == BlockResult<LeafT>::Leaf) acc.addLeaf(block.leaf.release());
       else if (block.kind == BlockResult<LeafT>::Tile) {

@@ -16,7 +16,7 @@ void addPhantomCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "phantom", "Write a casting-like uint16 phantom with internal pores of known size (.mhd + .raw + _truth.json)");
   cmd->add_option("out", *out, "The .mhd file to write")->required();
-  cmd->add_option("--dims", *dims, "X Y Z (default 128 128 128)")->expected(3);
+  cmd->add_option("--dims", *dims, "X Y Z (default 128 128 128)")->expected(3)->allow_extra_args(false);
   cmd->add_option("--seed", options->seed, "Random seed for the pores and the noise");
   cmd->add_option("--noise", options->noiseSigma, "Noise standard deviation in grey values")->check(CLI::NonNegativeNumber);
   cmd->add_option("--blur", options->blurSigma, "Point spread sigma in voxels")->check(CLI::NonNegativeNumber);

@@ -11,9 +11,9 @@ void addScanOptions(CLI::App& command, ScanArgs& args) {
   command.add_option("scan", args.path, "The scan: .raw, .mhd/.mha, .nrrd/.nhdr, .tif/.tiff or a folder of TIFF slices, .vgi, .vdb")
       ->required();
   auto* raw = command.add_option_group("raw", "For headerless raw files (a name like part_512x512x300_uint16.raw gives dims and type)");
-  raw->add_option("--dims", args.dims, "X Y Z")->expected(3);
+  raw->add_option("--dims", args.dims, "X Y Z")->expected(3)->allow_extra_args(false);
   raw->add_option("--type", args.type, "uint8|int16|uint16|float32");
-  raw->add_option("--spacing", args.spacing, "SX SY SZ in world units (mm)")->expected(3);
+  raw->add_option("--spacing", args.spacing, "SX SY SZ in world units (mm)")->expected(3)->allow_extra_args(false);
   raw->add_option("--endian", args.endian, "little|big")->check(CLI::IsMember({"little", "big"}));
   raw->add_option("--header-bytes", args.headerBytes, "Bytes to skip before the voxels")->check(CLI::NonNegativeNumber);
   command.add_option("--air", args.air, "Clamp values below this to the background (lossy; info says so)");
