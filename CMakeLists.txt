@@ -54,7 +54,9 @@ add_library(ctvdb_bench STATIC ${CTVDB_BENCH_SOURCES})
 target_link_libraries(ctvdb_bench PUBLIC ctvdb_cli)
 
 add_executable(ctvdb ui/cli/main.cpp)
-target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_cli TBB::tbb)
+# TBB's scalable allocator replaces malloc: ingest allocates millions of leaf buffers from
+# several threads, which glibc malloc serialises.
+target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_cli TBB::tbb TBB::tbbmalloc_proxy)
 
 if(CTVDB_BUILD_TESTS)
   enable_testing()

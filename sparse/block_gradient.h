@@ -47,9 +47,22 @@ inline void apronSource(std::int64_t blockOrigin, int a, std::int64_t dim, int* 
   *local = static_cast<int>(g & 7);
 }
 
+// Copies an ni x nj face of the apron from `e` (a leaf or a constant) into the padded block.
+template <typename EntryT, typename W, typename SrcIndex, typename DstIndex>
+inline void copyFace(const EntryT& e, int ni, int nj, SrcIndex src, DstIndex dst, PaddedBlock<W>& p) {
+  if (e.leaf) {
+    const auto* data = e.leaf->buffer().data();
+    for (int i = 0; i < ni; ++i)
+      for (int j = 0; j < nj; ++j) p.v[dst(i, j)] = static_cast<W>(data[src(i, j)]);
+  } else {
+    const W c = static_cast<W>(e.value);
+    for (int i = 0; i < ni; ++i)
+      for (int j = 0; j < nj; ++j) p.v[dst(i, j)] = c;
+  }
+}
+
 template <typename TreeT, typename W>
 void gatherPadded(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz, PaddedBlock<W>& p) {
-  using Table = BlockTable<TreeT>;
   const std::int64_t b[3] = {bx, by, bz};
   const auto& dims = table.dims();
   for (int a = 0; a < 3; ++a) p.extent[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - b[a] * 8));
@@ -69,28 +82,22 @@ void gatherPadded(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t 
       for (int y = 0; y < wy; ++y)
         for (int z = 0; z < wz; ++z) p.v[PaddedBlock<W>::at(x + 1, y + 1, z + 1)] = c;
   }
-  // The six faces of the apron.
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      const int a = side == 0 ? 0 : p.extent[axis] + 1;
-      int off = 0, local = 0;
-      apronSource(b[axis] * 8, a, dims[axis], &off, &local);
-      std::int64_t nb[3] = {bx, by, bz};
-      nb[axis] += off;
-      const auto& e = table.at(nb[0], nb[1], nb[2]);
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      for (int i = 0; i < p.extent[u]; ++i)
-        for (int j = 0; j < p.extent[w]; ++j) {
-          int src[3], dst[3];
-          src[axis] = local;
-          dst[axis] = a;
-          src[u] = i;
-          dst[u] = i + 1;
-          src[w] = j;
-          dst[w] = j + 1;
-          p.v[PaddedBlock<W>::at(dst[0], dst[1], dst[2])] = static_cast<W>(Table::voxel(e, src[0], src[1], src[2]));
-        }
-    }
+  // The six faces of the apron, each from one neighbour entry (or from this block, clamped).
+  for (int side = 0; side < 2; ++side) {
+    int off = 0, local = 0;
+    // x faces: contiguous in z in both the leaf and the padded block.
+    const int ax = side == 0 ? 0 : wx + 1;
+    apronSource(bx * 8, ax, dims[0], &off, &local);
+    copyFace(table.at(bx + off, by, bz), wy, wz, [&](int i, int j) { return (local << 6) | (i << 3) | j; },
+             [&](int i, int j) { return PaddedBlock<W>::at(ax, i + 1, j + 1); }, p);
+    const int ay = side == 0 ? 0 : wy + 1;
+    apronSource(by * 8, ay, dims[1], &off, &local);
+    copyFace(table.at(bx, by + off, bz), wx, wz, [&](int i, int j) { return (i << 6) | (local << 3) | j; },
+             [&](int i, int j) { return PaddedBlock<W>::at(i + 1, ay, j + 1); }, p);
+    const int az = side == 0 ? 0 : wz + 1;
+    apronSource(bz * 8, az, dims[2], &off, &local);
+    copyFace(table.at(bx, by, bz + off), wx, wy, [&](int i, int j) { return (i << 6) | (j << 3) | local; },
+             [&](int i, int j) { return PaddedBlock<W>::at(i + 1, j + 1, az); }, p);
   }
 }
 

@@ -60,6 +60,12 @@ class BlockTable {
   std::array<std::int64_t, 3> coords(std::int64_t i) const {
     return {i % blocks_[0], (i / blocks_[0]) % blocks_[1], i / (blocks_[0] * blocks_[1])};
   }
+  // The i-th block in Z-fastest order: walking blocks this way keeps the previous block, the one
+  // whose +Z face a block reads across all of the leaf's cache lines, in cache (leaves are
+  // Z-fastest inside too).
+  std::array<std::int64_t, 3> coordsZFastest(std::int64_t i) const {
+    return {i / (blocks_[2] * blocks_[1]), (i / blocks_[2]) % blocks_[1], i % blocks_[2]};
+  }
   // The value of voxel (x, y, z) of a block entry, local coordinates in [0, 8).
   static ValueT voxel(const Entry& e, int x, int y, int z) {
     return e.leaf ? e.leaf->buffer().data()[(x << 6) | (y << 3) | z] : e.value;

@@ -70,7 +70,7 @@ Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax,
     auto& h = local.local();
     PaddedBlock<W> p;
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
-      const auto b = table.coords(i);
+      const auto b = table.coordsZFastest(i);
       visitBlockGradients(
           table, b[0], b[1], b[2], scale, p,
           [&](ValueT value, std::int64_t count) { h[dbin(value)] += static_cast<std::uint64_t>(count); },

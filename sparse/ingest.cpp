@@ -62,7 +62,73 @@ class SlabBuilder {
     const bool full = wx == kLeafDim && wy == kLeafDim && wz == kLeafDim;
 
     ValueT values[512];
-    std::fill(values, values + 512, background_);
+    if (!full) std::fill(values, values + 512, background_);
+    bool constant = true;
+    ValueT first{};
+    if constexpr (std::is_integral_v<SrcT>) {
+      if (!airBelow_) {
+        convertIntegerBlock(slab, x0, y0, wx, wy, wz, values, out, &constant, &first);
+      } else {
+        convertGeneralBlock(slab, z0, x0, y0, wx, wy, wz, values, out, &constant, &first);
+      }
+    } else {
+      convertGeneralBlock(slab, z0, x0, y0, wx, wy, wz, values, out, &constant, &first);
+    }
+    if (constant && first == background_) {
+      out.kind = BlockResult<LeafT>::Background;
+      return;
+    }
+    if (constant && full) {
+      out.kind = BlockResult<LeafT>::Tile;
+      out.tileValue = first;
+      return;
+    }
+    out.kind = BlockResult<LeafT>::Leaf;
+    auto leaf = std::make_unique<LeafT>(openvdb::Coord(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(z0)),
+                                        background_, false);
+    std::memcpy(leaf->buffer().data(), values, sizeof(values));
+    if (full) {
+      leaf->setValuesOn();
+    } else {
+      for (int x = 0; x < wx; ++x)
+        for (int y = 0; y < wy; ++y)
+          for (int z = 0; z < wz; ++z) leaf->setValueOn(static_cast<openvdb::Index>((x << 6) | (y << 3) | z));
+    }
+    out.leaf = std::move(leaf);
+  }
+
+ private:
+  // The fast path for integer scans without --air: integer arithmetic only.
+  void convertIntegerBlock(const SrcT* slab, std::int64_t x0, std::int64_t y0, int wx, int wy, int wz, ValueT* values,
+                           BlockResult<LeafT>& out, bool* constant, ValueT* first) const {
+    const std::int64_t nx = scan_.dims[0], ny = scan_.dims[1];
+    const int offset = static_cast<int>(offset_);
+    SrcT lo = std::numeric_limits<SrcT>::max(), hi = std::numeric_limits<SrcT>::lowest();
+    const ValueT f = static_cast<ValueT>(slab[y0 * nx + x0] + offset);
+    unsigned diff = 0;
+    for (int z = 0; z < wz; ++z)
+      for (int y = 0; y < wy; ++y) {
+        const SrcT* row = slab + (static_cast<std::int64_t>(z) * ny + (y0 + y)) * nx + x0;
+        ValueT* dst = values + (y << 3) + z;
+        for (int x = 0; x < wx; ++x) {
+          const SrcT v = row[x];
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          const ValueT stored = static_cast<ValueT>(v + offset);
+          diff |= static_cast<unsigned>(stored ^ f);
+          dst[x << 6] = stored;
+        }
+      }
+    out.minValue = lo;
+    out.maxValue = hi;
+    *constant = diff == 0;
+    *first = f;
+  }
+
+  // Any type, with --air and NaN checks.
+  void convertGeneralBlock(const SrcT* slab, std::int64_t z0, std::int64_t x0, std::int64_t y0, int wx, int wy, int wz,
+                           ValueT* values, BlockResult<LeafT>& out, bool* constantOut, ValueT* firstOut) const {
+    const std::int64_t nx = scan_.dims[0], ny = scan_.dims[1];
     bool constant = true;
     ValueT first{};
     bool haveFirst = false;
@@ -90,30 +156,10 @@ class SlabBuilder {
           }
         }
       }
-    if (constant && first == background_) {
-      out.kind = BlockResult<LeafT>::Background;
-      return;
-    }
-    if (constant && full) {
-      out.kind = BlockResult<LeafT>::Tile;
-      out.tileValue = first;
-      return;
-    }
-    out.kind = BlockResult<LeafT>::Leaf;
-    auto leaf = std::make_unique<LeafT>(openvdb::Coord(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(z0)),
-                                        background_, false);
-    std::memcpy(leaf->buffer().data(), values, sizeof(values));
-    if (full) {
-      leaf->setValuesOn();
-    } else {
-      for (int x = 0; x < wx; ++x)
-        for (int y = 0; y < wy; ++y)
-          for (int z = 0; z < wz; ++z) leaf->setValueOn(static_cast<openvdb::Index>((x << 6) | (y << 3) | z));
-    }
-    out.leaf = std::move(leaf);
+    *constantOut = constant;
+    *firstOut = first;
   }
 
- private:
   io::ScanInfo scan_;
   double offset_;
   ValueT background_;

@@ -34,7 +34,7 @@ LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* p
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
     PaddedBlock<W> p;
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
-      const auto b = table.coords(i);
+      const auto b = table.coordsZFastest(i);
       double lo = std::numeric_limits<double>::infinity(), hi = -lo, g = 0.0;
       visitBlockGradients(
           table, b[0], b[1], b[2], scale, p,
@@ -45,10 +45,11 @@ LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* p
             hi = std::max(hi, v);
             g = std::max(g, gm);
           });
-      stats.minValue[i] = static_cast<float>(lo - offset);
-      stats.maxValue[i] = static_cast<float>(hi - offset);
-      stats.maxGradient[i] = static_cast<float>(g);
-      blockGradientMax[i] = g;
+      const std::int64_t k = table.index(b[0], b[1], b[2]);
+      stats.minValue[k] = static_cast<float>(lo - offset);
+      stats.maxValue[k] = static_cast<float>(hi - offset);
+      stats.maxGradient[k] = static_cast<float>(g);
+      blockGradientMax[k] = g;
     }
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;
