@@ -1,0 +1,121 @@
+// ctvdb bench lh SCAN: mirrored LH values over the whole scan (time, M voxels/s, traced voxels),
+// and what accuracy costs in time: a row per (step, maxSteps) in {0.25, 0.5, 1} x {4, 8, 16, 32}
+// with its time and its error against a reference traced with step 0.1 and 200 steps.
+// Error measure: absolute difference of the LH values (as read) from the reference's, the mean
+// over both values of the voxels whose reference pair is not (v, v), and the max over all voxels;
+// also as a percentage of the scan's value range.
+#include <nlohmann/json.hpp>
+#include <tbb/info.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "bench/bench_commands.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/lh.h"
+#include "sparse/load_scan.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct LhBenchArgs {
+  cli::ScanArgs scan;
+  bool json = false;
+  double step = 0.5;
+  int maxSteps = 16;
+};
+
+void benchLh(const LhBenchArgs& a) {
+  const sparse::Volume v = sparse::loadScan(a.scan.path, cli::loadOptions(a.scan));
+  const double voxels = static_cast<double>(v.scan().voxelCount());
+  const double range = v.info().maxValue - v.info().minValue;
+  auto t0 = Clock::now();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const sparse::Histograms h = sparse::computeHistograms(v, stats.gradientMax);
+  const double analysisSeconds = secondsSince(t0);
+
+  sparse::LhOptions o;
+  o.stepSize = a.step;
+  o.maxSteps = a.maxSteps;
+  o.homogeneityThreshold = sparse::deriveHomogeneityThreshold(v, h);
+  sparse::computeLh(v, o);  // warm-up: thread pool, allocator, caches
+  t0 = Clock::now();
+  const sparse::LhVolume lh = sparse::computeLh(v, o);
+  const double seconds = secondsSince(t0);
+
+  nlohmann::json j;
+  j["scan"] = a.scan.path;
+  j["voxels"] = voxels;
+  j["threads"] = tbb::info::default_concurrency();
+  j["analysis_seconds"] = analysisSeconds;
+  j["threshold"] = lh.threshold();
+  j["gradient_max"] = stats.gradientMax;
+  j["step"] = a.step;
+  j["max_steps"] = a.maxSteps;
+  j["lh_seconds"] = seconds;
+  j["lh_Mvoxels_per_s"] = voxels / seconds / 1e6;
+  j["traced_voxels"] = lh.tracedVoxels();
+  j["traced_fraction"] = lh.tracedVoxels() / voxels;
+  j["limited_traces"] = lh.limitedTraces();
+
+  sparse::LhOptions refOptions = o;
+  refOptions.stepSize = 0.1;
+  refOptions.maxSteps = 200;
+  t0 = Clock::now();
+  const sparse::LhVolume ref = sparse::computeLh(v, refOptions);
+  j["reference"] = {{"step", 0.1}, {"max_steps", 200}, {"seconds", secondsSince(t0)},
+                    {"limited_traces", ref.limitedTraces()}};
+  j["error_measure"] =
+      "|LH - reference LH| in values as read: mean over both values of the voxels whose reference pair is not (v,v); "
+      "max over all voxels; pct = of the scan's value range";
+  nlohmann::json rows = nlohmann::json::array();
+  if (!a.json)
+    std::printf("%-6s %-9s %-10s %-12s %-14s %-12s %-12s %-10s\n", "step", "maxSteps", "seconds", "Mvoxels/s",
+                "limited", "mean_abs", "max_abs", "mean_pct");
+  for (double step : {0.25, 0.5, 1.0})
+    for (int maxSteps : {4, 8, 16, 32}) {
+      sparse::LhOptions r = o;
+      r.stepSize = step;
+      r.maxSteps = maxSteps;
+      t0 = Clock::now();
+      const sparse::LhVolume test = sparse::computeLh(v, r);
+      const double s = secondsSince(t0);
+      const sparse::LhError e = sparse::lhError(test, ref, v);
+      const double pct = range > 0 ? 100.0 * e.meanAbs / range : 0.0;
+      rows.push_back({{"step", step}, {"max_steps", maxSteps}, {"seconds", s}, {"Mvoxels_per_s", voxels / s / 1e6},
+                      {"limited_traces", test.limitedTraces()}, {"mean_abs_error", e.meanAbs},
+                      {"max_abs_error", e.maxAbs}, {"mean_abs_error_pct_of_range", pct},
+                      {"max_abs_error_pct_of_range", range > 0 ? 100.0 * e.maxAbs / range : 0.0},
+                      {"voxels_in_mean", e.voxels}});
+      if (!a.json)
+        std::printf("%-6g %-9d %-10.3f %-12.1f %-14lld %-12.4g %-12.4g %-10.3f\n", step, maxSteps, s, voxels / s / 1e6,
+                    static_cast<long long>(test.limitedTraces()), e.meanAbs, e.maxAbs, pct);
+    }
+  j["accuracy_table"] = rows;
+  if (a.json) {
+    std::cout << j.dump(2) << std::endl;
+    return;
+  }
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "accuracy_table") std::printf("%-34s %s\n", it.key().c_str(), it.value().dump().c_str());
+}
+
+}  // namespace
+
+void addLhBench(CLI::App& bench) {
+  auto a = std::make_shared<LhBenchArgs>();
+  auto* cmd = bench.add_subcommand("lh", "Mirrored LH values: speed, and accuracy against time for step x max steps");
+  cli::addScanOptions(*cmd, a->scan);
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->add_option("--step", a->step, "Trace step in voxels for the timed run")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-steps", a->maxSteps, "Steps a trace takes at most for the timed run")->check(CLI::Range(1, 100000));
+  cmd->callback([a] { benchLh(*a); });
+}
+
+}  // namespace ctvdb::bench

@@ -1,0 +1,81 @@
+// ctvdb lh SCAN --out PREFIX: mirrored LH values (PREFIX.vdb) and the LH histogram
+// (PREFIX_hist.csv, PREFIX_hist.png).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/atomic_file.h"
+#include "sparse/histogram_image.h"
+#include "sparse/lh.h"
+#include "ui/cli/commands.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::cli {
+namespace {
+
+// 256 rows (second-value bin 0 first) of 256 counts (first-value bin 0 first).
+std::string histogramCsv(const std::vector<std::uint64_t>& h) {
+  std::string s;
+  s.reserve(256 * 256 * 4);
+  for (int y = 0; y < 256; ++y) {
+    for (int x = 0; x < 256; ++x) {
+      if (x) s += ',';
+      s += std::to_string(h[static_cast<std::size_t>(y) * 256 + x]);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+struct LhArgs {
+  std::string prefix;
+  std::optional<double> threshold;
+  double step = 0.5;
+  int maxSteps = 16;
+  sparse::HistogramImageOptions image;
+};
+
+}  // namespace
+
+void addLhCommand(CLI::App& app) {
+  auto args = std::make_shared<ScanArgs>();
+  auto lh = std::make_shared<LhArgs>();
+  auto* cmd = app.add_subcommand("lh", "Mirrored LH values (PREFIX.vdb) and the LH histogram (PREFIX_hist.csv, .png)");
+  addScanOptions(*cmd, *args);
+  cmd->add_option("--out", lh->prefix, "Output prefix: PREFIX.vdb, PREFIX_hist.csv, PREFIX_hist.png")->required();
+  cmd->add_option("--threshold", lh->threshold,
+                  "Homogeneity threshold, gradient magnitude in world units (default: max(3 x median, max/64))")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--step", lh->step, "Trace step in voxels")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-steps", lh->maxSteps, "Steps a trace takes at most")->check(CLI::Range(1, 100000));
+  cmd->add_flag("--colour,--color", lh->image.colour, "Colour-code the PNG (purple = few ... red = many) on white");
+  cmd->add_option("--cap", lh->image.cap, "Cap counts in the PNG at this (default: the 99th percentile of non-empty bins)");
+  cmd->callback([args, lh] {
+    const sparse::Volume v = loadVolume(*args);
+    io::ProgressBar progress(progressEnabled());
+    sparse::LhOptions o;
+    o.stepSize = lh->step;
+    o.maxSteps = lh->maxSteps;
+    std::optional<sparse::ScanAnalysis> analysis;
+    if (lh->threshold) o.homogeneityThreshold = *lh->threshold;
+    else analysis = sparse::analyzeScan(v, scanCache(*args), &progress);
+    const auto t0 = std::chrono::steady_clock::now();
+    const sparse::LhVolume out = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sparse::writeLhVdb(out, v, lh->prefix + ".vdb");
+    io::writeFileAtomically(lh->prefix + "_hist.csv", histogramCsv(out.histogram()));
+    io::writePng(lh->prefix + "_hist.png", sparse::histogramImage2D(out.histogram(), lh->image));
+    std::fprintf(stderr,
+                 "threshold %g%s, step %g, max steps %d: %lld traced voxels of %lld, %lld traces at the limit or edge, "
+                 "%.3f s (%.1f M voxels/s)\nwrote %s.vdb, %s_hist.csv, %s_hist.png\n",
+                 out.threshold(), lh->threshold ? "" : " (derived)", out.stepSize(), out.maxSteps(),
+                 static_cast<long long>(out.tracedVoxels()), static_cast<long long>(v.scan().voxelCount()),
+                 static_cast<long long>(out.limitedTraces()), seconds,
+                 static_cast<double>(v.scan().voxelCount()) / seconds / 1e6, lh->prefix.c_str(), lh->prefix.c_str(),
+                 lh->prefix.c_str());
+  });
+}
+
+}  // namespace ctvdb::cli
