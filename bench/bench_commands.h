@@ -6,5 +6,7 @@
 namespace ctvdb::bench {
 
 void addBenchCommands(CLI::App& app);
+void addLhBench(CLI::App& bench);
+void addPoreAccuracyBench(CLI::App& bench);
 
 }  // namespace ctvdb::bench

@@ -133,6 +133,8 @@ void addBenchCommands(CLI::App& app) {
   hist->add_flag("--json", *hjson, "Print one JSON object");
   hist->add_flag("--no-dense", *skipDense, "Skip the dense baseline (it needs the scan densely in memory)");
   hist->callback([hargs, hjson, skipDense] { benchHistogram(*hargs, *hjson, *skipDense); });
+  addLhBench(*bench);
+  addPoreAccuracyBench(*bench);
 }
 
 }  // namespace ctvdb::bench

@@ -15,6 +15,7 @@ Volume loadScan(const std::string& path, const LoadOptions& options, io::Interru
   }
   io::SliceSourcePtr source = io::openScan(path, options.raw);
   Volume volume = ingest(*source, options.ingest, progress);
+  volume.impl().info.sourcePath = path;  // the file the user named, not a header's data file
   volume.impl().info.sourceFormat = io::toString(format == io::ScanFormat::Unknown ? io::ScanFormat::Raw : format);
   return volume;
 }

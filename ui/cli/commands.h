@@ -8,5 +8,7 @@ void addInfoCommand(CLI::App& app);
 void addConvertCommand(CLI::App& app);
 void addHistogramCommand(CLI::App& app);
 void addPhantomCommand(CLI::App& app);
+void addLhCommand(CLI::App& app);
+void addPoresCommand(CLI::App& app);
 
 }  // namespace ctvdb::cli

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   ctvdb::cli::addConvertCommand(app);
   ctvdb::cli::addHistogramCommand(app);
   ctvdb::cli::addPhantomCommand(app);
+  ctvdb::cli::addLhCommand(app);
+  ctvdb::cli::addPoresCommand(app);
   ctvdb::bench::addBenchCommands(app);
   try {
     app.parse(argc, argv);

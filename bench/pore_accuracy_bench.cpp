@@ -1,0 +1,84 @@
+// ctvdb bench pores-accuracy: generates phantoms with known pores (several seeds), runs the pore
+// pipeline with its derived defaults and scores it against the truth, by pore size.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "bench/bench_commands.h"
+#include "io/phantom.h"
+#include "sparse/ingest.h"
+#include "sparse/pore_defaults.h"
+#include "sparse/pore_validation.h"
+#include "sparse/scan_cache.h"
+
+#include <nlohmann/json.hpp>
+
+namespace ctvdb::bench {
+namespace {
+
+struct AccuracyArgs {
+  std::vector<std::int64_t> dims{128, 128, 128};
+  int seeds = 4;
+  double noise = 900.0;
+  int connectivity = 6;
+};
+
+void runAccuracy(const AccuracyArgs& a) {
+  std::vector<sparse::TruthPore> truth;
+  std::vector<sparse::Pore> found;
+  double seconds = 0;
+  for (int seed = 1; seed <= a.seeds; ++seed) {
+    io::PhantomOptions o;
+    o.dims = {a.dims[0], a.dims[1], a.dims[2]};
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.noiseSigma = a.noise;
+    io::PhantomSource source(o);
+    const auto t0 = std::chrono::steady_clock::now();
+    const sparse::Volume v = sparse::ingest(source);
+    const sparse::ScanAnalysis an = sparse::analyzeScan(v, sparse::ScanCache(false));
+    sparse::PoreSettings s = sparse::derivePoreSettings(an.histograms, v.scan().voxelCount());
+    s.features.connectivity26 = a.connectivity == 26;
+    const sparse::FeatureSize fs = sparse::computeFeatureSize(v, an.stats, s.features);
+    const std::vector<sparse::Pore> pores = sparse::findPores(v, fs, s.pores);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double shift = (seed - 1) * 1e6;
+    nlohmann::json truthJson = io::phantomTruth(source);
+    for (const auto& g : truthJson["groups"]) {
+      sparse::TruthPore t;
+      t.group = g["group"].get<int>() + seed * 100000;
+      t.volumeVoxels = g["volume_voxels"].get<double>();
+      double w = 0;
+      for (const auto& p : truthJson["pores"])
+        if (p["group"] == g["group"]) {
+          const double vol = p["volume_voxels"].get<double>();
+          for (int k = 0; k < 3; ++k) t.center[k] += vol * p["center_index"][k].get<double>();
+          w += vol;
+        }
+      for (int k = 0; k < 3; ++k) t.center[k] = t.center[k] / w + (k == 0 ? shift : 0.0);
+      truth.push_back(t);
+    }
+    for (auto p : pores) {
+      p.centroidIndex[0] += shift;
+      found.push_back(p);
+    }
+  }
+  const sparse::PoreValidation val = sparse::validatePores(truth, found);
+  std::printf("Pores in %d phantoms of %lldx%lldx%lld (noise sigma %.0f, %d-connected), derived defaults, %.2f s of pipeline:\n\n%s",
+              a.seeds, (long long)a.dims[0], (long long)a.dims[1], (long long)a.dims[2], a.noise, a.connectivity, seconds,
+              val.table().c_str());
+}
+
+}  // namespace
+
+void addPoreAccuracyBench(CLI::App& bench) {
+  auto a = std::make_shared<AccuracyArgs>();
+  auto* cmd = bench.add_subcommand("pores-accuracy", "Recall, precision and volume error of pores on phantoms, by size");
+  cmd->add_option("--dims", a->dims, "Phantom dims X Y Z")->expected(3)->allow_extra_args(false);
+  cmd->add_option("--seeds", a->seeds, "Phantoms to generate (seeds 1..N)");
+  cmd->add_option("--noise", a->noise, "Noise sigma in grey values");
+  cmd->add_option("--connectivity", a->connectivity, "6 or 26")->check(CLI::IsMember({6, 26}));
+  cmd->callback([a] { runAccuracy(*a); });
+}
+
+}  // namespace ctvdb::bench

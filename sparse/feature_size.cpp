@@ -1,0 +1,325 @@
+#include "sparse/feature_size.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+
+#include "sparse/block_table.h"
+#include "sparse/density_bins.h"
+#include "sparse/volume_grid.h"
+
+namespace ctvdb::sparse {
+
+int FeatureSize::sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize) {
+  if (tag == 0.0f) return 0;
+  if (tag == kTooBig) return 255;
+  const double t = (static_cast<double>(tag) - static_cast<double>(minSize)) * 254.0 /
+                   static_cast<double>(maxSize - minSize + 1);
+  return 1 + std::clamp(static_cast<int>(t), 0, 253);
+}
+
+namespace {
+
+constexpr std::uint16_t kOutside = 0xFFFF;
+
+// Material class of a stored value.
+template <typename ValueT>
+class ClassOf {
+ public:
+  ClassOf(const std::vector<double>& thresholds, double offset) : thresholds_(thresholds), offset_(offset) {
+    if constexpr (std::is_integral_v<ValueT>) {
+      lut_.resize(std::size_t(1) << (8 * sizeof(ValueT)));
+      for (std::size_t s = 0; s < lut_.size(); ++s) lut_[s] = classOfValue(static_cast<double>(s) - offset);
+    }
+  }
+  std::uint8_t operator()(ValueT stored) const {
+    if constexpr (std::is_integral_v<ValueT>) return lut_[static_cast<std::size_t>(stored)];
+    else return classOfValue(static_cast<double>(stored) - offset_);
+  }
+  std::uint8_t classOfValue(double v) const {
+    std::uint8_t c = 0;
+    while (c < thresholds_.size() && v >= thresholds_[c]) ++c;
+    return c;
+  }
+
+ private:
+  std::vector<double> thresholds_;
+  double offset_;
+  std::vector<std::uint8_t> lut_;
+};
+
+// The 3 (6-connected) or 13 (26-connected) neighbour offsets that come after a voxel.
+std::vector<std::array<int, 3>> forwardOffsets(bool connectivity26) {
+  std::vector<std::array<int, 3>> out;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
+        const int n = std::abs(dx) + std::abs(dy) + std::abs(dz);
+        if (forward && (connectivity26 || n == 1)) out.push_back({dx, dy, dz});
+      }
+  return out;
+}
+
+// One block's local regions (phase A).
+struct BlockRegions {
+  std::uint16_t count = 1;
+  std::unique_ptr<std::uint16_t[]> local;   // null: uniform
+  std::vector<std::uint8_t> materialClass;  // per local region
+  std::vector<std::uint32_t> size;
+  std::vector<std::uint8_t> border;
+};
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) {
+    for (std::size_t i = 0; i < n; ++i) parent_[i].store(static_cast<std::uint32_t>(i), std::memory_order_relaxed);
+  }
+  std::uint32_t find(std::uint32_t x) {
+    for (;;) {
+      std::uint32_t p = parent_[x].load(std::memory_order_relaxed);
+      if (p == x) return x;
+      const std::uint32_t gp = parent_[p].load(std::memory_order_relaxed);
+      if (gp != p) parent_[x].compare_exchange_weak(p, gp, std::memory_order_relaxed);  // path halving
+      x = gp;
+    }
+  }
+  // Links the larger root under the smaller, so every set's root is its smallest node whatever
+  // the order of the unions.
+  void unite(std::uint32_t a, std::uint32_t b) {
+    for (;;) {
+      a = find(a);
+      b = find(b);
+      if (a == b) return;
+      if (a < b) std::swap(a, b);
+      std::uint32_t expected = a;
+      if (parent_[a].compare_exchange_strong(expected, b, std::memory_order_acq_rel)) return;
+    }
+  }
+
+ private:
+  std::vector<std::atomic<std::uint32_t>> parent_;
+};
+
+template <typename GridT>
+FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const LeafStats& stats,
+                             const FeatureSizeOptions& options, io::Interrupter* progress) {
+  using TreeT = typename GridT::TreeType;
+  using ValueT = typename TreeT::ValueType;
+  const BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
+  const auto& dims = table.dims();
+  const auto& nb = table.blocks();
+  const std::int64_t nBlocks = table.size();
+  const ClassOf<ValueT> classOf(options.thresholds, volume.info().offset);
+  const auto offsets = forwardOffsets(options.connectivity26);
+  if (progress) progress->start("Feature size");
+
+  // Phase A: regions inside each block.
+  std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
+    std::uint8_t cls[512];
+    std::uint16_t parent[512];
+    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+      const auto bc = table.coords(b);
+      int w[3];
+      for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
+      const bool atBorder = bc[0] == 0 || bc[1] == 0 || bc[2] == 0 || (bc[0] + 1) * 8 >= dims[0] ||
+                            (bc[1] + 1) * 8 >= dims[1] || (bc[2] + 1) * 8 >= dims[2];
+      BlockRegions& out = blocks[b];
+      const auto& e = table.at(b);
+      const std::uint8_t lo = classOf.classOfValue(stats.minValue[b]), hi = classOf.classOfValue(stats.maxValue[b]);
+      if (!e.leaf || lo == hi) {  // the exact pre-discard: one class, one node
+        out.materialClass = {e.leaf ? lo : classOf(e.value)};
+        out.size = {static_cast<std::uint32_t>(w[0] * w[1] * w[2])};
+        out.border = {static_cast<std::uint8_t>(atBorder)};
+        continue;
+      }
+      const ValueT* data = e.leaf->buffer().data();
+      for (int o = 0; o < 512; ++o) {
+        const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
+        const bool in = x < w[0] && y < w[1] && z < w[2];
+        cls[o] = in ? classOf(data[o]) : 0xFF;
+        parent[o] = in ? static_cast<std::uint16_t>(o) : kOutside;
+      }
+      auto find = [&](std::uint16_t v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+      };
+      for (int o = 0; o < 512; ++o) {
+        if (parent[o] == kOutside) continue;
+        const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
+        for (const auto& d : offsets) {  // backward neighbours: -d
+          const int qx = x - d[0], qy = y - d[1], qz = z - d[2];
+          if (qx < 0 || qy < 0 || qz < 0 || qx >= w[0] || qy >= w[1] || qz >= w[2]) continue;
+          const int q = (qx << 6) | (qy << 3) | qz;
+          if (cls[q] != cls[o]) continue;
+          std::uint16_t a = find(static_cast<std::uint16_t>(o)), c = find(static_cast<std::uint16_t>(q));
+          if (a != c) parent[std::max(a, c)] = std::min(a, c);
+        }
+      }
+      out.local.reset(new std::uint16_t[512]);
+      std::uint16_t labelOfRoot[512];
+      std::fill(labelOfRoot, labelOfRoot + 512, kOutside);
+      std::uint16_t count = 0;
+      for (int o = 0; o < 512; ++o) {
+        if (parent[o] == kOutside) {
+          out.local[o] = 0;
+          continue;
+        }
+        const std::uint16_t root = find(static_cast<std::uint16_t>(o));
+        if (labelOfRoot[root] == kOutside) {
+          labelOfRoot[root] = count++;
+          out.materialClass.push_back(cls[o]);
+          out.size.push_back(0);
+          out.border.push_back(0);
+        }
+        const std::uint16_t label = labelOfRoot[root];
+        out.local[o] = label;
+        out.size[label]++;
+        const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
+        const std::int64_t gx = bc[0] * 8 + x, gy = bc[1] * 8 + y, gz = bc[2] * 8 + z;
+        if (gx == 0 || gy == 0 || gz == 0 || gx == dims[0] - 1 || gy == dims[1] - 1 || gz == dims[2] - 1)
+          out.border[label] = 1;
+      }
+      out.count = count;
+    }
+  });
+  if (progress && progress->wasInterrupted(30)) throw io::Cancelled();
+
+  FeatureSize fs;
+  fs.options_ = options;
+  fs.dims_ = dims;
+  fs.blocks_ = nb;
+  fs.nodeOffset_.resize(static_cast<std::size_t>(nBlocks));
+  std::uint64_t nodes = 0;
+  for (std::int64_t b = 0; b < nBlocks; ++b) {
+    fs.nodeOffset_[b] = static_cast<std::uint32_t>(nodes);
+    nodes += blocks[b].count;
+  }
+  if (nodes >= 0xFFFFFFFFull) throw std::runtime_error("feature size: too many regions for 32-bit node ids");
+
+  // Phase B: join regions across block faces (and edges and corners when 26-connected).
+  UnionFind uf(static_cast<std::size_t>(nodes));
+  auto nodeOf = [&](std::int64_t b, int o) {
+    const auto& br = blocks[b];
+    return fs.nodeOffset_[b] + (br.local ? br.local[o] : 0u);
+  };
+  auto classAt = [&](std::int64_t b, int o) {
+    const auto& br = blocks[b];
+    return br.materialClass[br.local ? br.local[o] : 0];
+  };
+  std::vector<std::array<int, 3>> blockOffsets = forwardOffsets(options.connectivity26);
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
+    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+      const auto bc = table.coords(b);
+      int w[3];
+      for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
+      for (const auto& D : blockOffsets) {
+        const std::int64_t n[3] = {bc[0] + D[0], bc[1] + D[1], bc[2] + D[2]};
+        if (!table.inside(n[0], n[1], n[2])) continue;
+        const std::int64_t nbIndex = table.index(n[0], n[1], n[2]);
+        if (!blocks[b].local && !blocks[nbIndex].local) {
+          if (blocks[b].materialClass[0] == blocks[nbIndex].materialClass[0])
+            uf.unite(fs.nodeOffset_[b], fs.nodeOffset_[nbIndex]);
+          continue;
+        }
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = D[a] == 1 ? 7 : 0;
+          hi[a] = D[a] == -1 ? 0 : w[a] - 1;
+          if (D[a] == 1) lo[a] = hi[a] = w[a] - 1;
+        }
+        std::uint32_t lastA = ~0u, lastB = ~0u;
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int z = lo[2]; z <= hi[2]; ++z) {
+              const int o = (x << 6) | (y << 3) | z;
+              for (const auto& d : offsets) {
+                const int q[3] = {x + d[0], y + d[1], z + d[2]};
+                bool same = true;  // does q land in block n (and not in b or another block)?
+                int local[3];
+                for (int a = 0; a < 3; ++a) {
+                  const int blockStep = q[a] < 0 ? -1 : (q[a] > 7 ? 1 : 0);
+                  if (blockStep != D[a]) same = false;
+                  local[a] = q[a] & 7;
+                }
+                if (!same) continue;
+                const std::int64_t g[3] = {n[0] * 8 + local[0], n[1] * 8 + local[1], n[2] * 8 + local[2]};
+                if (g[0] >= dims[0] || g[1] >= dims[1] || g[2] >= dims[2]) continue;
+                const int qo = (local[0] << 6) | (local[1] << 3) | local[2];
+                if (classAt(b, o) != classAt(nbIndex, qo)) continue;
+                const std::uint32_t na = nodeOf(b, o), nq = nodeOf(nbIndex, qo);
+                if (na == lastA && nq == lastB) continue;
+                lastA = na;
+                lastB = nq;
+                uf.unite(na, nq);
+              }
+            }
+      }
+    }
+  });
+  if (progress && progress->wasInterrupted(70)) throw io::Cancelled();
+
+  // Phase C: number the regions by their smallest node, and sum their sizes.
+  fs.nodeRegion_.resize(static_cast<std::size_t>(nodes));
+  std::vector<std::uint32_t> regionOfRoot(static_cast<std::size_t>(nodes), 0);
+  std::uint32_t regionCount = 0;
+  for (std::uint64_t n = 0; n < nodes; ++n)
+    if (uf.find(static_cast<std::uint32_t>(n)) == n) regionOfRoot[n] = regionCount++;
+  fs.regions_.assign(regionCount, Region{});
+  for (std::int64_t b = 0; b < nBlocks; ++b) {
+    const auto& br = blocks[b];
+    for (std::uint16_t l = 0; l < br.count; ++l) {
+      const std::uint32_t node = fs.nodeOffset_[b] + l;
+      const std::uint32_t region = regionOfRoot[uf.find(node)];
+      fs.nodeRegion_[node] = region;
+      Region& reg = fs.regions_[region];
+      reg.size += br.size[l];
+      reg.materialClass = br.materialClass[l];
+      reg.touchesBorder = reg.touchesBorder || br.border[l];
+    }
+  }
+  fs.local_.resize(static_cast<std::size_t>(nBlocks));
+  for (std::int64_t b = 0; b < nBlocks; ++b) fs.local_[b] = std::move(blocks[b].local);
+  blocks.clear();
+
+  // The density x feature-size histogram.
+  const DensityBins<ValueT> dbin(volume.info().offset, volume.info().minValue, volume.info().maxValue);
+  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local([] { return std::vector<std::uint64_t>(65536, 0); });
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
+    auto& h = local.local();
+    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+      const auto bc = table.coords(b);
+      int w[3];
+      for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
+      const auto& e = table.at(b);
+      for (int x = 0; x < w[0]; ++x)
+        for (int y = 0; y < w[1]; ++y)
+          for (int z = 0; z < w[2]; ++z) {
+            const int o = (x << 6) | (y << 3) | z;
+            const std::uint32_t region = fs.nodeRegion_[fs.nodeOffset_[b] + (fs.local_[b] ? fs.local_[b][o] : 0u)];
+            const int sb = FeatureSize::sizeBin(fs.tag(region), options.minSize, options.maxSize);
+            const ValueT v = e.leaf ? e.leaf->buffer().data()[o] : e.value;
+            h[static_cast<std::size_t>(sb) * 256 + dbin(v)]++;
+          }
+    }
+  });
+  fs.histogram_.assign(65536, 0);
+  for (const auto& h : local)
+    for (std::size_t k = 0; k < h.size(); ++k) fs.histogram_[k] += h[k];
+  if (progress) progress->end();
+  return fs;
+}
+
+}  // namespace
+
+FeatureSize computeFeatureSize(const Volume& volume, const LeafStats& stats, const FeatureSizeOptions& options,
+                               io::Interrupter* progress) {
+  if (options.minSize < 1 || options.maxSize < options.minSize)
+    throw std::invalid_argument("feature size: need 1 <= min size <= max size");
+  return visitGrid(volume, [&](const auto& grid) { return featureSizeTyped(grid, volume, stats, options, progress); });
+}
+
+}  // namespace ctvdb::sparse

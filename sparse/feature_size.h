@@ -1,0 +1,89 @@
+// Feature size (thesis §3.5.1): every voxel gets the size of the region it belongs to, 0 when
+// the region is smaller than the minimum pore size (untagged, noise) and kTooBig when it is larger
+// than the maximum (the part, the air).
+//
+// The thesis grows homogeneous cores against their running mean (pass 1), then grows border
+// voxels by the gradient threshold and merges them with the sized cores they reach (pass 2). Both
+// passes join neighbouring voxels of one material; ctvdb states that directly and so runs them
+// as one parallel union-find that is independent of any seed order:
+//   - a voxel's material class comes from the thresholds between the histogram's material peaks
+//     (the ISO-50 levels), so a core and the border shell on its side of the boundary share a
+//     class while the shell on the other side joins the other material: a pore one voxel under
+//     the surface stays apart from the outside air, where a gradient-grown border would join them;
+//   - the block pre-discard is exact: a leaf whose min and max fall in one class is one node of
+//     the union-find (all its voxels join), with no per-voxel work;
+//   - 6-connected (default) or 26-connected.
+// Regions are numbered by their first voxel in block order, so the result is the same for any
+// thread count, and the cost is linear in the voxels, whatever the maximum pore size.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "io/progress.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::sparse {
+
+constexpr float kTooBig = -1.0f;
+
+struct FeatureSizeOptions {
+  std::vector<double> thresholds;  // class thresholds (values as read), ascending; required
+  std::int64_t minSize = 3;        // voxels; smaller regions stay untagged
+  std::int64_t maxSize = 10240;    // voxels; larger regions are too big
+  bool connectivity26 = false;
+};
+
+struct Region {
+  std::int64_t size = 0;       // voxels
+  int materialClass = 0;       // 0 = air-like
+  bool touchesBorder = false;  // reaches the edge of the scan
+};
+
+class FeatureSize {
+ public:
+  const FeatureSizeOptions& options() const { return options_; }
+  const std::vector<Region>& regions() const { return regions_; }
+  const std::array<std::int64_t, 3>& dims() const { return dims_; }
+  const std::array<std::int64_t, 3>& blocks() const { return blocks_; }
+
+  // The region of voxel (i,j,k) inside the scan.
+  std::uint32_t regionOf(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    const std::int64_t b = ((k >> 3) * blocks_[1] + (j >> 3)) * blocks_[0] + (i >> 3);
+    const auto& local = local_[b];
+    const std::uint32_t node =
+        nodeOffset_[b] + (local ? local[((i & 7) << 6) | ((j & 7) << 3) | (k & 7)] : 0u);
+    return nodeRegion_[node];
+  }
+  // The region of every voxel of block b is regionOfBlock(b) when the block is uniform.
+  bool blockIsUniform(std::int64_t b) const { return !local_[b]; }
+  std::uint32_t regionOfBlock(std::int64_t b) const { return nodeRegion_[nodeOffset_[b]]; }
+  // 0 untagged, the size in voxels, or kTooBig.
+  float tag(std::uint32_t region) const {
+    const std::int64_t s = regions_[region].size;
+    if (s < options_.minSize) return 0.0f;
+    if (s > options_.maxSize) return kTooBig;
+    return static_cast<float>(s);
+  }
+  float featureSize(std::int64_t i, std::int64_t j, std::int64_t k) const { return tag(regionOf(i, j, k)); }
+  // The density x feature-size histogram: x the density bin, y 0 untagged, 255 too big, and
+  // 1 + floor((size - min) * 254 / (max - min + 1)) for tagged sizes. Index y * 256 + x.
+  const std::vector<std::uint64_t>& histogram() const { return histogram_; }
+  static int sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize);
+
+  // Filled by computeFeatureSize.
+  FeatureSizeOptions options_;
+  std::array<std::int64_t, 3> dims_{}, blocks_{};
+  std::vector<std::uint32_t> nodeOffset_;                  // per block: its first node
+  std::vector<std::unique_ptr<std::uint16_t[]>> local_;     // per block: node of each voxel, or null
+  std::vector<std::uint32_t> nodeRegion_;                   // per node: its region
+  std::vector<Region> regions_;
+  std::vector<std::uint64_t> histogram_;
+};
+
+FeatureSize computeFeatureSize(const Volume& volume, const LeafStats& stats, const FeatureSizeOptions& options,
+                               io::Interrupter* progress = nullptr);
+
+}  // namespace ctvdb::sparse

@@ -1,0 +1,135 @@
+#include "sparse/material_levels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace ctvdb::sparse {
+namespace {
+
+std::vector<double> smoothed(const std::vector<std::uint64_t>& h, double sigmaBins) {
+  const int n = static_cast<int>(h.size()), r = static_cast<int>(std::ceil(3 * sigmaBins));
+  std::vector<double> out(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0, wsum = 0;
+    for (int k = -r; k <= r; ++k) {
+      const int j = i + k;
+      if (j < 0 || j >= n) continue;
+      const double w = std::exp(-0.5 * k * k / (sigmaBins * sigmaBins));
+      sum += w * static_cast<double>(h[j]);
+      wsum += w;
+    }
+    out[i] = sum / wsum;
+  }
+  return out;
+}
+
+int otsu(const std::vector<double>& h) {
+  const double total = std::accumulate(h.begin(), h.end(), 0.0);
+  double sumAll = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) sumAll += i * h[i];
+  double w0 = 0, sum0 = 0, best = -1;
+  int bestT = static_cast<int>(h.size() / 2);
+  for (std::size_t t = 0; t + 1 < h.size(); ++t) {
+    w0 += h[t];
+    sum0 += t * h[t];
+    const double w1 = total - w0;
+    if (w0 <= 0 || w1 <= 0) continue;
+    const double m0 = sum0 / w0, m1 = (sumAll - sum0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      bestT = static_cast<int>(t);
+    }
+  }
+  return bestT;
+}
+
+}  // namespace
+
+std::string MaterialLevels::describe() const {
+  std::string s = "peaks";
+  char buf[64];
+  for (double p : peaks) {
+    std::snprintf(buf, sizeof(buf), " %.6g", p);
+    s += buf;
+  }
+  s += ", thresholds";
+  for (double t : thresholds) {
+    std::snprintf(buf, sizeof(buf), " %.6g", t);
+    s += buf;
+  }
+  std::snprintf(buf, sizeof(buf), ", noise sigma %.4g", noiseSigma);
+  return s + buf;
+}
+
+MaterialLevels findMaterialLevels(const Histograms& hist) {
+  const auto& h = hist.density;
+  const int n = static_cast<int>(h.size());
+  const double width = (hist.valueMax - hist.valueMin) / n;
+  auto valueOf = [&](double bin) { return hist.valueMin + (bin + 0.5) * width; };
+  const double total = std::accumulate(h.begin(), h.end(), 0.0);
+  const std::vector<double> s = smoothed(h, 1.5);
+
+  // Local maxima, then keep those that hold enough voxels and are separated by a real valley.
+  std::vector<int> candidates;
+  for (int i = 0; i < n; ++i) {
+    const double left = i > 0 ? s[i - 1] : -1, right = i + 1 < n ? s[i + 1] : -1;
+    if (s[i] > left && s[i] >= right && s[i] > 0) candidates.push_back(i);
+  }
+  auto massAround = [&](int c) {
+    double m = 0;
+    for (int k = std::max(0, c - 8); k <= std::min(n - 1, c + 8); ++k) m += h[k];
+    return m;
+  };
+  std::vector<int> significant;
+  for (int c : candidates) {
+    if (massAround(c) < 0.002 * total) continue;
+    if (!significant.empty()) {
+      const int p = significant.back();
+      const double valley = *std::min_element(s.begin() + p, s.begin() + c + 1);
+      if (valley > 0.6 * std::min(s[p], s[c])) {  // no real valley: keep the taller of the two
+        if (s[c] > s[p]) significant.back() = c;
+        continue;
+      }
+    }
+    significant.push_back(c);
+  }
+  // Air is the darkest significant peak; the main material the most voluminous one above it.
+  // Bumps between them (partial volume at surfaces) are not materials; peaks above the main
+  // material are denser materials (inserts).
+  std::vector<int> peaks;
+  if (significant.size() >= 2) {
+    int main = 1;
+    for (int i = 2; i < static_cast<int>(significant.size()); ++i)
+      if (massAround(significant[i]) > massAround(significant[main])) main = i;
+    peaks.push_back(significant[0]);
+    for (int i = main; i < static_cast<int>(significant.size()); ++i) peaks.push_back(significant[i]);
+  }
+  MaterialLevels levels;
+  if (peaks.size() < 2) {
+    const int t = otsu(s);
+    levels.peaks = {valueOf(t / 2.0), valueOf((t + n) / 2.0)};
+    levels.thresholds = {valueOf(t)};
+    peaks = {t / 2, (t + n) / 2};
+  } else {
+    for (int p : peaks) levels.peaks.push_back(valueOf(p));
+    for (std::size_t i = 0; i + 1 < peaks.size(); ++i) {
+      // Midway between neighbouring peaks: the ISO-50 level of a boundary between them.
+      levels.thresholds.push_back(0.5 * (levels.peaks[i] + levels.peaks[i + 1]));
+    }
+  }
+  levels.mainMaterial = 1;
+  // Noise from the main material peak's half width at half maximum (of the unsmoothed counts).
+  const int c = peaks[1];
+  const double half = 0.5 * static_cast<double>(h[c]);
+  int lo = c, hi = c;
+  while (lo > 0 && static_cast<double>(h[lo - 1]) > half) --lo;
+  while (hi + 1 < n && static_cast<double>(h[hi + 1]) > half) ++hi;
+  const double hwhm = std::max(0.5, 0.5 * (hi - lo + 1)) * width;
+  levels.noiseSigma = hwhm / 1.1774;
+  return levels;
+}
+
+}  // namespace ctvdb::sparse

@@ -1,0 +1,89 @@
+// ctvdb pores SCAN --vdb OUT.vdb --csv OUT.csv [--json OUT.json]: find, measure and export pores.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "io/atomic_file.h"
+#include "sparse/histogram_image.h"
+#include "sparse/pore_export.h"
+#include "ui/cli/commands.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::cli {
+namespace {
+
+struct PoreArgs {
+  ScanArgs scan;
+  std::string vdb, csv, json, histogram;
+  std::optional<std::int64_t> minVoxels, maxVoxels;
+  std::optional<double> threshold;
+  int connectivity = 6;
+};
+
+std::string sizeHistogramCsv(const std::vector<std::uint64_t>& h) {
+  std::string s;
+  for (int y = 0; y < 256; ++y) {
+    for (int x = 0; x < 256; ++x) {
+      if (x) s += ',';
+      s += std::to_string(h[static_cast<std::size_t>(y) * 256 + x]);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+void runPores(const PoreArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const sparse::Volume volume = loadVolume(a.scan);
+  io::ProgressBar progress(progressEnabled());
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(volume, scanCache(a.scan), &progress);
+  sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
+  std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
+  if (a.threshold) s.features.thresholds[0] = *a.threshold;
+  if (a.minVoxels) s.features.minSize = *a.minVoxels;
+  if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
+  s.features.connectivity26 = a.connectivity == 26;
+  std::fprintf(stderr, "using: pore threshold %.6g, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
+               s.features.thresholds[0], static_cast<long long>(s.features.minSize),
+               static_cast<long long>(s.features.maxSize), a.connectivity);
+  const sparse::FeatureSize fs = sparse::computeFeatureSize(volume, analysis.stats, s.features, &progress);
+  const std::vector<sparse::Pore> pores = sparse::findPores(volume, fs, s.pores, &progress);
+  if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, pores, s, a.vdb);
+  if (!a.csv.empty()) sparse::writePoresCsv(volume, pores, a.csv);
+  if (!a.json.empty()) sparse::writePoresJson(volume, pores, s, a.json);
+  if (!a.histogram.empty()) {
+    io::writeFileAtomically(a.histogram + "_fs.csv", sizeHistogramCsv(fs.histogram()));
+    io::writePng(a.histogram + "_fs.png", sparse::histogramImage2D(fs.histogram(), {true, 0}));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double volumeSum = 0;
+  for (const auto& p : pores) volumeSum += p.volume;
+  std::fprintf(stderr, "%zu pores, %zu regions, total pore volume %.6g %s^3, %.2f s\n", pores.size(), fs.regions().size(),
+               volumeSum, volume.scan().units.c_str(), seconds);
+}
+
+}  // namespace
+
+void addPoresCommand(CLI::App& app) {
+  auto a = std::make_shared<PoreArgs>();
+  auto* cmd = app.add_subcommand("pores", "Find pores by feature size, measure them, and export .vdb / CSV / JSON");
+  addScanOptions(*cmd, a->scan);
+  cmd->add_option("--vdb", a->vdb, "Write pore_id, feature_size (FloatGrids) and pores (BoolGrid)");
+  cmd->add_option("--csv", a->csv, "Write one row per pore (see README for the columns)");
+  cmd->add_option("--json", a->json, "Write the pores and the settings used as JSON");
+  cmd->add_option("--histogram", a->histogram, "Write PREFIX_fs.csv and PREFIX_fs.png: density x feature size");
+  cmd->add_option("--min-pore-voxels", a->minVoxels, "Smaller regions stay untagged (default: from the noise level)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-pore-voxels", a->maxVoxels, "Larger regions are too big (default: 10240 or 0.1% of the scan)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threshold", a->threshold, "Pore threshold, a value as read (default: midway between air and material)");
+  cmd->add_option("--connectivity", a->connectivity, "6 or 26")->check(CLI::IsMember({6, 26}));
+  cmd->callback([a] {
+    if (a->vdb.empty() && a->csv.empty() && a->json.empty())
+      throw CLI::ValidationError("pores", "give at least one of --vdb, --csv, --json");
+    runPores(*a);
+  });
+}
+
+}  // namespace ctvdb::cli
