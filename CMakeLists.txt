@@ -42,11 +42,19 @@ file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
 add_library(ctvdb_sparse STATIC ${CTVDB_SPARSE_SOURCES})
 target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH)
 
+# gpu/: GL contexts, brick atlas, raycasters. The CPU reference and the frame geometry use no GL.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(glfw3 3.3 REQUIRED)
+file(GLOB CTVDB_GPU_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
+add_library(ctvdb_gpu STATIC ${CTVDB_GPU_SOURCES})
+target_link_libraries(ctvdb_gpu PUBLIC ctvdb_sparse OpenGL::OpenGL OpenGL::EGL glfw PRIVATE OpenVDB::openvdb)
+target_compile_definitions(ctvdb_gpu PUBLIC CTVDB_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+
 # ui/cli: the command line's subcommands (and later the viewer in ui/).
 file(GLOB CTVDB_CLI_SOURCES CONFIGURE_DEPENDS ui/cli/*.cpp)
 list(REMOVE_ITEM CTVDB_CLI_SOURCES ${PROJECT_SOURCE_DIR}/ui/cli/main.cpp)
 add_library(ctvdb_cli STATIC ${CTVDB_CLI_SOURCES})
-target_link_libraries(ctvdb_cli PUBLIC ctvdb_sparse CLI11::CLI11)
+target_link_libraries(ctvdb_cli PUBLIC ctvdb_gpu ctvdb_sparse CLI11::CLI11)
 
 # bench/: benchmarks, run through `ctvdb bench`.
 file(GLOB CTVDB_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
@@ -73,6 +81,12 @@ if(CTVDB_BUILD_TESTS)
   target_link_libraries(ctvdb_sparse_tests PRIVATE ctvdb_sparse GTest::gtest_main)
   target_compile_definitions(ctvdb_sparse_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   gtest_discover_tests(ctvdb_sparse_tests DISCOVERY_TIMEOUT 60)
+
+  file(GLOB CTVDB_GPU_TESTS CONFIGURE_DEPENDS tests/gpu/*_test.cpp)
+  add_executable(ctvdb_gpu_tests ${CTVDB_GPU_TESTS} tests/test_support.cpp)
+  target_link_libraries(ctvdb_gpu_tests PRIVATE ctvdb_gpu GTest::gtest_main)
+  target_compile_definitions(ctvdb_gpu_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(ctvdb_gpu_tests DISCOVERY_TIMEOUT 60)
 
   file(GLOB CTVDB_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
   add_executable(ctvdb_cli_tests ${CTVDB_CLI_TESTS} tests/test_support.cpp tests/cli/cli_support.cpp)

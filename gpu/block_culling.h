@@ -1,0 +1,33 @@
+// Which 8^3 blocks the transfer function makes visible (thesis §2.4, §3.3.1): a 1D summed-area
+// table of the TF's opacity, queried with each block's min and max. No GL here.
+//
+// The table counts the lookup-table entries with non-zero opacity, so a query is an exact
+// integer difference. A block is active when any entry its value range touches is visible —
+// including the entries a linear lookup interpolates with — over the block and its 26 neighbours
+// (a trilinear sample near a face blends the neighbour's voxels). Iso mode: a block is active when
+// the iso value lies in the range of the block and its neighbours.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sparse/leaf_stats.h"
+
+namespace ctvdb::gpu {
+
+class OpacitySat1D {
+ public:
+  // alpha: the TF lookup table's opacities, entry i at normalized density i / (n - 1).
+  explicit OpacitySat1D(const std::vector<float>& alpha);
+  // Any non-zero opacity for normalized densities in [tMin, tMax]?
+  bool anyVisible(double tMin, double tMax) const;
+
+ private:
+  std::vector<std::uint32_t> sum_;  // sum_[i] = entries < i with alpha > 0
+};
+
+// Per block (LeafStats order): 1 if active. vmin/vmax: the scan's value range.
+std::vector<std::uint8_t> activeBlocks(const sparse::LeafStats& stats, const OpacitySat1D& sat, double vmin, double vmax);
+std::vector<std::uint8_t> activeBlocksIso(const sparse::LeafStats& stats, double isoValue);
+
+}  // namespace ctvdb::gpu

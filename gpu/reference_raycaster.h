@@ -1,0 +1,28 @@
+// The CPU reference raycaster: every render mode of gpu/render_params.h in double precision,
+// with no GL and no empty-space skipping. Tests compare the GL images against it (PSNR).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "gpu/render_params.h"
+#include "io/transfer_function_1d.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::gpu {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // top row first
+};
+
+// gradientMax: the scan's largest gradient magnitude (sparse::LeafStats::gradientMax), for the
+// gm-modulated mode. Parallel over rows; the result does not depend on the thread count.
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, double gradientMax,
+                      const RenderParams& params);
+
+// Peak signal-to-noise ratio over the RGB channels, in dB (infinity for equal images).
+double psnr(const Image& a, const Image& b);
+// The largest difference of any channel, in grey levels.
+int maxDifference(const Image& a, const Image& b);
+
+}  // namespace ctvdb::gpu

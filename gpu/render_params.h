@@ -1,0 +1,77 @@
+// What a frame is: the render mode, the camera, the quality knobs, the clip box. Shared by the GL
+// raycaster, the CPU reference raycaster, the CLI and the viewer. No GL here.
+//
+// Conventions (both raycasters follow them exactly, so their images can be compared):
+// - World space is the scan's: voxel (i,j,k) has its centre at origin + (i,j,k) * spacing; the
+//   volume's box spans the voxel centres extended by half a voxel on each side.
+// - The camera orbits the box centre: azimuth about +Z from +X, elevation from the XY plane, at
+//   `distance` times the box diagonal, looking at the centre, up = +Z (or +Y when looking along Z),
+//   perspective with a vertical field of view; one ray through each pixel centre.
+// - Samples sit at t0 + (k + j) * step along the ray inside the (clipped) box, k = 0, 1, ..., with
+//   j = 0, or the jitter offset in [0,1) of the pixel when jitter is on; step = stepVoxels times the
+//   smallest spacing, in world units.
+// - Density: trilinear in index space, indices clamped to the scan. Normalized density
+//   t = (v - vmin) / (vmax - vmin) looks up the 1D TF's 256-entry table with linear
+//   interpolation between entry centres (as GL_LINEAR does): u = t * 255/256 + 0.5/256.
+// - Opacity correction: alpha' = 1 - (1 - alpha)^(stepVoxels). Front-to-back compositing, colour
+//   premultiplied; stop when the accumulated alpha reaches earlyTermination.
+// - Gradient: central differences of trilinear samples one voxel either side along each axis,
+//   divided by 2 * spacing (world units). Normal = -gradient / |gradient|; a zero gradient has no
+//   normal and the sample is lit by the ambient term only.
+// - Phong with a headlight (light = view direction), two-sided:
+//   colour = rgb * (ka + kd |n.l|) + ks |n.h|^shininess.
+// - gm-modulated: alpha *= min(1, |gradient| / gradientMax), with the scan's gradientMax.
+// - iso: the first sample with v >= isoValue, refined by `isoRefinement` bisection steps between it
+//   and the previous sample; lit with Phong using the TF colour at isoValue (white without a TF),
+//   opaque.
+// - Illuminated clipping (thesis §3.2): when the ray enters through a face of the clip box, samples
+//   within max(clipLayer, step) world units of that face use the face's outward normal instead of
+//   the gradient.
+// - The frame is composited over `background`, written RGBA8, top row first.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace ctvdb::gpu {
+
+enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated };
+const char* toString(RenderMode mode);           // "iso", "dvr", "dvr-shaded", "gm-modulated"
+bool parseRenderMode(const std::string& name, RenderMode* mode);
+
+struct Camera {
+  double azimuthDeg = 35.0;
+  double elevationDeg = 25.0;
+  double distance = 1.6;   // times the volume box's diagonal, from the box centre
+  double fovYDeg = 35.0;
+};
+
+struct ClipBox {
+  bool enabled = false;
+  std::array<double, 3> min{0, 0, 0};  // index space, in voxels (inclusive box of voxel centres)
+  std::array<double, 3> max{0, 0, 0};
+  double layer = 0.0;                  // world units of illuminated layer behind an entry face
+  bool illuminated = true;
+};
+
+struct Lighting {
+  double ka = 0.25, kd = 0.75, ks = 0.35, shininess = 24.0;
+};
+
+struct RenderParams {
+  RenderMode mode = RenderMode::DvrShaded;
+  int width = 512, height = 512;
+  double stepVoxels = 1.0;
+  double earlyTermination = 0.98;
+  bool jitter = false;
+  std::uint32_t jitterSeed = 1;
+  double isoValue = 0.0;        // as read
+  int isoRefinement = 8;
+  bool skipping = true;         // empty-space skipping (GL); never changes the image
+  Camera camera;
+  ClipBox clip;
+  Lighting light;
+  std::array<float, 4> background{0.0f, 0.0f, 0.0f, 1.0f};
+};
+
+}  // namespace ctvdb::gpu
