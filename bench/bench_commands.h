@@ -8,5 +8,6 @@ namespace ctvdb::bench {
 void addBenchCommands(CLI::App& app);
 void addLhBench(CLI::App& bench);
 void addPoreAccuracyBench(CLI::App& bench);
+void addPoresBench(CLI::App& bench);
 
 }  // namespace ctvdb::bench

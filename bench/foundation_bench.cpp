@@ -135,6 +135,7 @@ void addBenchCommands(CLI::App& app) {
   hist->callback([hargs, hjson, skipDense] { benchHistogram(*hargs, *hjson, *skipDense); });
   addLhBench(*bench);
   addPoreAccuracyBench(*bench);
+  addPoresBench(*bench);
 }
 
 }  // namespace ctvdb::bench

@@ -51,14 +51,16 @@ class ClassOf {
 };
 
 // The 3 (6-connected) or 13 (26-connected) neighbour offsets that come after a voxel.
-std::vector<std::array<int, 3>> forwardOffsets(bool connectivity26) {
+// The neighbour offsets: all 6 or 26, or only the 3 or 13 that come after a voxel.
+std::vector<std::array<int, 3>> neighbourOffsets(bool connectivity26, bool forwardOnly) {
   std::vector<std::array<int, 3>> out;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
         const int n = std::abs(dx) + std::abs(dy) + std::abs(dz);
-        if (forward && (connectivity26 || n == 1)) out.push_back({dx, dy, dz});
+        if (n == 0 || (forwardOnly && !forward)) continue;
+        if (connectivity26 || n == 1) out.push_back({dx, dy, dz});
       }
   return out;
 }
@@ -113,7 +115,10 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
   const auto& nb = table.blocks();
   const std::int64_t nBlocks = table.size();
   const ClassOf<ValueT> classOf(options.thresholds, volume.info().offset);
-  const auto offsets = forwardOffsets(options.connectivity26);
+  const auto offsets = neighbourOffsets(options.connectivity26, true);
+  // Across blocks every offset is needed: a pair of voxels in blocks b and b + D (D forward) may be
+  // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
+  const auto allOffsets = neighbourOffsets(options.connectivity26, false);
   if (progress) progress->start("Feature size");
 
   // Phase A: regions inside each block.
@@ -210,7 +215,7 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
     const auto& br = blocks[b];
     return br.materialClass[br.local ? br.local[o] : 0];
   };
-  std::vector<std::array<int, 3>> blockOffsets = forwardOffsets(options.connectivity26);
+  const std::vector<std::array<int, 3>> blockOffsets = neighbourOffsets(options.connectivity26, true);
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
       const auto bc = table.coords(b);
@@ -236,7 +241,7 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
           for (int y = lo[1]; y <= hi[1]; ++y)
             for (int z = lo[2]; z <= hi[2]; ++z) {
               const int o = (x << 6) | (y << 3) | z;
-              for (const auto& d : offsets) {
+              for (const auto& d : allOffsets) {
                 const int q[3] = {x + d[0], y + d[1], z + d[2]};
                 bool same = true;  // does q land in block n (and not in b or another block)?
                 int local[3];

@@ -16,6 +16,8 @@
 #include "io/input_error.h"
 #include "sparse/block_gradient.h"
 #include "sparse/leaf_stats.h"
+#include "sparse/density_bins.h"
+#include "sparse/float_grid_copy.h"
 #include "sparse/lh_grid.h"
 #include "sparse/sample_window.h"
 #include "sparse/trilinear_sampler.h"
@@ -74,26 +76,6 @@ double deriveHomogeneityThreshold(const Volume& /*volume*/, const Histograms& h)
 
 namespace {
 
-// Density bins of stored values: a lookup table for integer storage.
-template <typename ValueT>
-class StoredBins {
- public:
-  StoredBins(double offset, double vmin, double vmax) : offset_(offset), vmin_(vmin), vmax_(vmax) {
-    if constexpr (std::is_integral_v<ValueT>) {
-      lut_.resize(std::size_t(1) << (8 * sizeof(ValueT)));
-      for (std::size_t s = 0; s < lut_.size(); ++s)
-        lut_[s] = static_cast<std::uint8_t>(densityBin(static_cast<double>(s) - offset, vmin, vmax));
-    }
-  }
-  int operator()(ValueT stored) const {
-    if constexpr (std::is_integral_v<ValueT>) return lut_[static_cast<std::size_t>(stored)];
-    else return densityBin(static_cast<double>(stored) - offset_, vmin_, vmax_);
-  }
-
- private:
-  double offset_, vmin_, vmax_;
-  std::vector<std::uint8_t> lut_;
-};
 
 template <typename ValueT>
 ValueT toStored(double x) {
@@ -182,7 +164,7 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   const BlockTable<TreeT> table(grid.tree(), dims);
   const GradientScale scale(volume.scan().spacing);
   const VolumeInfo& info = volume.info();
-  const StoredBins<ValueT> bins(info.offset, info.minValue, info.maxValue);
+  const DensityBins<ValueT> bins(info.offset, info.minValue, info.maxValue);
   const Tracer<TreeT> tracer(table, scale, volume.scan().spacing, threshold, o);
 
   // The outputs start as deep copies of the density tree: tiles and flat blocks hold (c, c).
@@ -412,19 +394,6 @@ LhError errorTyped(const GridT& density, const GridT& tf, const GridT& ts, const
   return out;
 }
 
-template <typename TreeT>
-openvdb::FloatGrid::Ptr asFloatGrid(const openvdb::Grid<TreeT>& grid, double offset) {
-  auto tree = std::make_shared<openvdb::FloatTree>(grid.tree(), static_cast<float>(grid.background() - offset),
-                                                   openvdb::TopologyCopy());
-  auto src = grid.tree().cbeginValueAll();
-  for (auto dst = tree->beginValueAll(); dst && src; ++dst, ++src)
-    dst.setValue(static_cast<float>(static_cast<double>(*src) - offset));
-  auto out = openvdb::FloatGrid::create(tree);
-  out->setTransform(grid.transform().copy());
-  out->setGridClass(openvdb::GRID_FOG_VOLUME);
-  out->setName(grid.getName());
-  return out;
-}
 
 }  // namespace
 
@@ -445,7 +414,7 @@ void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& pat
   initializeGrids();
   const auto& impl = lh.impl();
   const std::vector<openvdb::FloatGrid::Ptr> floats = visitLhGrids(lh, [&](const auto& f, const auto& s) {
-    return std::vector<openvdb::FloatGrid::Ptr>{asFloatGrid(f, impl.offset), asFloatGrid(s, impl.offset)};
+    return std::vector<openvdb::FloatGrid::Ptr>{floatGridAsRead(f, impl.offset), floatGridAsRead(s, impl.offset)};
   });
   openvdb::GridCPtrVec grids;
   const auto& scan = volume.scan();

@@ -7,6 +7,7 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "sparse/float_grid_copy.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -27,20 +28,6 @@ void addMetadata(openvdb::GridBase& grid, const VolumeInfo& info, bool asFloat) 
   grid.insertMeta("ctvdb_source", openvdb::StringMetadata(info.sourcePath));
 }
 
-template <typename GridT>
-openvdb::FloatGrid::Ptr toFloatGrid(const GridT& grid, double offset) {
-  auto tree = std::make_shared<openvdb::FloatTree>(grid.tree(), static_cast<float>(grid.background() - offset),
-                                                   openvdb::TopologyCopy());
-  // Copy the values (TopologyCopy gave the structure; fill in each voxel and tile as read).
-  auto src = grid.tree().cbeginValueAll();
-  for (auto dst = tree->beginValueAll(); dst && src; ++dst, ++src)
-    dst.setValue(static_cast<float>(static_cast<double>(*src) - offset));
-  auto out = openvdb::FloatGrid::create(tree);
-  out->setTransform(grid.transform().copy());
-  out->setGridClass(openvdb::GRID_FOG_VOLUME);
-  return out;
-}
-
 template <typename T>
 T metaOr(const openvdb::GridBase& g, const char* key, T fallback) {
   try {
@@ -56,7 +43,7 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat)
   initializeGrids();
   openvdb::GridBase::Ptr grid;
   if (asFloat) {
-    grid = visitGrid(volume, [&](const auto& g) -> openvdb::GridBase::Ptr { return toFloatGrid(g, volume.info().offset); });
+    grid = visitGrid(volume, [&](const auto& g) -> openvdb::GridBase::Ptr { return floatGridAsRead(g, volume.info().offset); });
   } else {
     grid = volume.impl().grid->copyGrid();  // shallow: shares the tree
   }

@@ -1,4 +1,5 @@
 // ctvdb pores SCAN --vdb OUT.vdb --csv OUT.csv [--json OUT.json]: find, measure and export pores.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -43,6 +44,7 @@ void runPores(const PoreArgs& a) {
   if (a.threshold) s.features.thresholds[0] = *a.threshold;
   if (a.minVoxels) s.features.minSize = *a.minVoxels;
   if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
+  else s.features.maxSize = std::max(s.features.maxSize, s.features.minSize);  // a given minimum raises the derived maximum
   s.features.connectivity26 = a.connectivity == 26;
   std::fprintf(stderr, "using: pore threshold %.6g, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
                s.features.thresholds[0], static_cast<long long>(s.features.minSize),
@@ -82,6 +84,8 @@ void addPoresCommand(CLI::App& app) {
   cmd->callback([a] {
     if (a->vdb.empty() && a->csv.empty() && a->json.empty())
       throw CLI::ValidationError("pores", "give at least one of --vdb, --csv, --json");
+    if (a->minVoxels && a->maxVoxels && *a->minVoxels > *a->maxVoxels)
+      throw CLI::ValidationError("--min-pore-voxels", "is above --max-pore-voxels");
     runPores(*a);
   });
 }

@@ -1,0 +1,207 @@
+// `ctvdb pores`: the CSV, JSON and .vdb outputs on a phantom, the derived thresholds in the log,
+// identical output for 1 and 2 threads, option errors and failed writes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_support.h"
+#include "tests/test_support.h"
+
+using namespace ctvdb::test;
+
+namespace {
+
+// A small phantom (64^3, the minimum of 12 pores) in `dir`.
+std::string makePhantom(const TempDir& dir) {
+  const std::string mhd = dir.file("casting.mhd");
+  const RunResult r = runCtvdb("phantom " + mhd + " --dims 64 64 64 --seed 2");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return mhd;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  for (auto& l : split(text, '\n'))
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+const char* kPythonCheck = R"PY(
+import sys
+import pyopenvdb as vdb
+path, rows, voxel = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+grids, meta = vdb.readAll(path)
+by = {g.name: g for g in grids}
+for name, kind in (("pore_id", vdb.FloatGrid), ("feature_size", vdb.FloatGrid), ("pores", vdb.BoolGrid)):
+    assert name in by, "missing grid " + name
+    g = by[name]
+    assert isinstance(g, kind), name + " is " + type(g).__name__
+    vs = g.transform.voxelSize()
+    assert all(abs(v - voxel) < 1e-9 for v in vs), name + " voxel size " + str(vs)
+    assert "ctvdb_version" in g.metadata, name + " has no ctvdb_version"
+ids = set()
+for item in by["pore_id"].citerOnValues():
+    if item.value != 0:
+        ids.add(item.value)
+assert len(ids) == rows, "pore ids %d, CSV rows %d" % (len(ids), rows)
+assert ids == set(float(i) for i in range(1, rows + 1)), "ids not 1..N"
+active = by["pores"].activeVoxelCount()
+assert active == by["pore_id"].activeVoxelCount(), "pores mask and pore_id differ"
+print("ok", len(ids), active)
+)PY";
+
+}  // namespace
+
+TEST(PoresCommand, WritesCsvJsonAndVdb) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string vdb = tmp.file("p.vdb"), csv = tmp.file("p.csv"), json = tmp.file("p.json");
+  const RunResult r = runCtvdb("pores " + scan + " --vdb " + vdb + " --csv " + csv + " --json " + json);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("derived:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("using:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pore threshold"), std::string::npos) << r.err;
+
+  const auto rows = lines(readText(csv));
+  ASSERT_GE(rows.size(), 2u) << "no pores found";
+  const auto header = split(rows[0], ',');
+  for (const char* column : {"id", "voxels", "volume", "equivalent_diameter", "centroid_x", "centroid_y", "centroid_z",
+                             "surface_area", "sphericity", "mean_density", "distance_to_surface"})
+    EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+  EXPECT_EQ(header[0], "id");
+  const std::size_t n = rows.size() - 1;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto cells = split(rows[i], ',');
+    ASSERT_EQ(cells.size(), header.size()) << rows[i];
+    EXPECT_EQ(std::stoi(cells[0]), static_cast<int>(i));
+    EXPECT_GT(std::stod(cells[1]), 0.0);
+  }
+
+  const nlohmann::json j = nlohmann::json::parse(readText(json));
+  ASSERT_TRUE(j.contains("pores"));
+  ASSERT_EQ(j["pores"].size(), n);
+  ASSERT_TRUE(j.contains("settings"));
+  for (const char* key : {"class_thresholds", "min_pore_voxels", "max_pore_voxels", "connectivity", "explanation"})
+    EXPECT_TRUE(j["settings"].contains(key)) << key;
+  EXPECT_EQ(j["settings"]["connectivity"], 6);
+  EXPECT_TRUE(j.contains("ctvdb_version"));
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(j["pores"][i]["id"], static_cast<int>(i) + 1);
+    EXPECT_EQ(j["pores"][i]["voxels"].get<long long>(), std::stoll(split(rows[i + 1], ',')[1]));
+  }
+  const auto bytes = readBytes(vdb);
+  ASSERT_GT(bytes.size(), 8u);
+}
+
+TEST(PoresCommand, VdbGridsReadByPyopenvdb) {
+  if (std::system("/usr/bin/python3 -c 'import pyopenvdb' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import pyopenvdb (Debian python3-openvdb)";
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string vdb = tmp.file("p.vdb"), csv = tmp.file("p.csv");
+  const RunResult r = runCtvdb("pores " + scan + " --vdb " + vdb + " --csv " + csv);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::size_t rows = lines(readText(csv)).size() - 1;
+  ASSERT_GT(rows, 0u);
+  const std::string script = tmp.file("check.py");
+  writeText(script, kPythonCheck);
+  const std::string out = tmp.file("py.txt");
+  const int rc = std::system(("/usr/bin/python3 " + script + " " + vdb + " " + std::to_string(rows) + " 1.0 > " + out +
+                              " 2>&1")
+                                 .c_str());
+  EXPECT_EQ(rc, 0) << readText(out);
+}
+
+TEST(PoresCommand, IdenticalForOneAndTwoThreads) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  std::string csv1, json1;
+  for (int threads : {1, 2}) {
+    const std::string csv = tmp.file("t" + std::to_string(threads) + ".csv"),
+                      json = tmp.file("t" + std::to_string(threads) + ".json");
+    const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " pores " + scan + " --no-cache --csv " + csv +
+                                 " --json " + json);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    if (threads == 1) {
+      csv1 = readText(csv);
+      json1 = readText(json);
+      EXPECT_GE(lines(csv1).size(), 2u);
+    } else {
+      EXPECT_EQ(readText(csv), csv1);
+      EXPECT_EQ(readText(json), json1);
+    }
+  }
+}
+
+TEST(PoresCommand, HugeMinimumGivesNoPores) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string csv = tmp.file("p.csv"), json = tmp.file("p.json");
+  const RunResult r = runCtvdb("pores " + scan + " --min-pore-voxels 1000000 --max-pore-voxels 2000000 --csv " + csv +
+                               " --json " + json);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto rows = lines(readText(csv));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(split(rows[0], ',')[0], "id");
+  const auto j = nlohmann::json::parse(readText(json));
+  EXPECT_EQ(j["pores"].size(), 0u);
+  EXPECT_EQ(j["settings"]["min_pore_voxels"], 1000000);
+  EXPECT_NE(r.err.find("min pore voxels 1000000"), std::string::npos) << r.err;
+}
+
+// --min-pore-voxels alone, above the derived maximum (10240 here): still 0 pores, not an error.
+TEST(PoresCommand, MinimumAboveTheDerivedMaximumGivesNoPores) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string csv = tmp.file("p.csv");
+  const RunResult r = runCtvdb("pores " + scan + " --min-pore-voxels 1000000 --csv " + csv);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(lines(readText(csv)).size(), 1u);
+}
+
+TEST(PoresCommand, BadOptionsFail) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string csv = tmp.file("p.csv");
+  EXPECT_NE(runCtvdb("pores " + scan + " --connectivity 7 --csv " + csv).exitCode, 0);
+  EXPECT_NE(runCtvdb("pores " + scan).exitCode, 0);  // no outputs
+  EXPECT_NE(runCtvdb("pores " + scan + " --min-pore-voxels 0 --csv " + csv).exitCode, 0);
+  EXPECT_NE(runCtvdb("pores " + scan + " --max-pore-voxels -5 --csv " + csv).exitCode, 0);
+  EXPECT_NE(runCtvdb("pores " + tmp.file("missing.mhd") + " --csv " + csv).exitCode, 0);
+  EXPECT_FALSE(fileExists(csv));
+  // 26 is accepted.
+  const RunResult ok = runCtvdb("pores " + scan + " --connectivity 26 --csv " + csv);
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_NE(ok.err.find("26-connected"), std::string::npos) << ok.err;
+}
+
+TEST(PoresCommand, FailedWriteExitsNonZeroAndLeavesNoFile) {
+  TempDir tmp;
+  const std::string scan = makePhantom(tmp);
+  const std::string csv = tmp.file("no_such_folder/p.csv");
+  const RunResult r = runCtvdb("pores " + scan + " --csv " + csv);
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_FALSE(r.err.empty());
+  EXPECT_FALSE(fileExists(csv));
+  EXPECT_FALSE(fileExists(tmp.file("no_such_folder")));
+  // A folder that exists but cannot hold the JSON: the CSV written before it is fine, the JSON not.
+  const std::string json = tmp.file("no_such_folder/p.json"), csv2 = tmp.file("ok.csv");
+  const RunResult r2 = runCtvdb("pores " + scan + " --csv " + csv2 + " --json " + json);
+  EXPECT_NE(r2.exitCode, 0);
+  EXPECT_FALSE(fileExists(json));
+}

@@ -1,0 +1,297 @@
+// Pores (sparse/pores.h): accuracy on phantoms with known pores, the measurements of one
+// analytic sphere, the border and surface rules, ids, thread independence and spacing.
+#include "sparse/pores.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/memory_source.h"
+#include "io/phantom.h"
+#include "sparse/feature_size.h"
+#include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/pore_defaults.h"
+#include "sparse/pore_validation.h"
+#include "sparse/scan_cache.h"
+
+using namespace ctvdb;
+
+namespace {
+
+using Dims = std::array<std::int64_t, 3>;
+using Vec = std::array<double, 3>;
+
+constexpr double kAir = 2000, kGas = 3000, kMaterial = 22000, kThreshold = 12000;
+constexpr double kBlur = 0.8;
+
+double edge(double distanceInside) {  // blurred step: 1 deep inside, 0.5 on the surface
+  return 0.5 * std::erfc(-distanceInside / (kBlur * std::sqrt(2.0)));
+}
+
+// Material fraction of the box [lo, hi] (continuous coordinates, voxel centres at integers).
+double boxFraction(const Vec& p, const Vec& lo, const Vec& hi, bool blur) {
+  double f = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (blur) f *= edge(p[a] - lo[a]) + edge(hi[a] - p[a]) - 1.0;
+    else f *= (p[a] > lo[a] && p[a] < hi[a]) ? 1.0 : 0.0;
+  }
+  return std::max(0.0, f);
+}
+
+struct Sphere {
+  Vec c;
+  double r;
+};
+
+// The ball of radius r convolved with the Gaussian point spread, at distance d from its centre:
+// this keeps the ball's volume (a plain erfc of r - d would add 4 pi r sigma^2).
+double blurredBall(double r, double d) {
+  const double s = kBlur, k = 1.0 / (s * std::sqrt(2.0));
+  if (d < 1e-9) return std::erf(r * k) - std::sqrt(2.0 / M_PI) * (r / s) * std::exp(-r * r / (2 * s * s));
+  return 0.5 * (std::erf((r - d) * k) + std::erf((r + d) * k)) -
+         s / (d * std::sqrt(2.0 * M_PI)) * (std::exp(-(r - d) * (r - d) / (2 * s * s)) - std::exp(-(r + d) * (r + d) / (2 * s * s)));
+}
+
+// A block of material in air with gas-filled spheres; blurred or sharp, noise free.
+std::vector<std::uint16_t> render(const Dims& n, const Vec& lo, const Vec& hi, const std::vector<Sphere>& spheres,
+                                  bool blur) {
+  std::vector<std::uint16_t> v(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < n[2]; ++z)
+    for (std::int64_t y = 0; y < n[1]; ++y)
+      for (std::int64_t x = 0; x < n[0]; ++x) {
+        const Vec p = {double(x), double(y), double(z)};
+        double value = kAir + (kMaterial - kAir) * boxFraction(p, lo, hi, blur);
+        for (const auto& s : spheres) {
+          const double d = std::sqrt((p[0] - s.c[0]) * (p[0] - s.c[0]) + (p[1] - s.c[1]) * (p[1] - s.c[1]) +
+                                     (p[2] - s.c[2]) * (p[2] - s.c[2]));
+          const double f = blur ? blurredBall(s.r, d) : (d <= s.r ? 1.0 : 0.0);
+          value = value * (1 - f) + kGas * f;
+        }
+        v[i++] = static_cast<std::uint16_t>(std::lround(value));
+      }
+  return v;
+}
+
+struct Result {
+  sparse::FeatureSize fs;
+  std::vector<sparse::Pore> pores;
+};
+
+Result findPores(const Dims& n, const std::vector<std::uint16_t>& voxels, bool c26 = false, Vec spacing = {1, 1, 1},
+                 Vec origin = {0, 0, 0}) {
+  io::ScanInfo info;
+  info.dims = n;
+  info.type = io::VoxelType::UInt16;
+  info.spacing = spacing;
+  info.origin = origin;
+  io::MemorySource<std::uint16_t> source(info, voxels);
+  const sparse::Volume volume = sparse::ingest(source);
+  const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+  sparse::FeatureSizeOptions fo;
+  fo.thresholds = {kThreshold};
+  fo.minSize = 3;
+  fo.maxSize = 10240;
+  fo.connectivity26 = c26;
+  sparse::PoreOptions po;
+  po.airLevel = kGas;
+  po.materialLevel = kMaterial;
+  Result r{sparse::computeFeatureSize(volume, stats, fo), {}};
+  r.pores = sparse::findPores(volume, r.fs, po);
+  return r;
+}
+
+void expectSamePores(const std::vector<sparse::Pore>& a, const std::vector<sparse::Pore>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].region, b[i].region);
+    EXPECT_EQ(a[i].voxels, b[i].voxels);
+    EXPECT_EQ(a[i].volumeVoxels, b[i].volumeVoxels);
+    EXPECT_EQ(a[i].volume, b[i].volume);
+    EXPECT_EQ(a[i].equivalentDiameter, b[i].equivalentDiameter);
+    EXPECT_EQ(a[i].centroidIndex, b[i].centroidIndex);
+    EXPECT_EQ(a[i].centroidWorld, b[i].centroidWorld);
+    EXPECT_EQ(a[i].bboxMin, b[i].bboxMin);
+    EXPECT_EQ(a[i].bboxMax, b[i].bboxMax);
+    EXPECT_EQ(a[i].surfaceArea, b[i].surfaceArea);
+    EXPECT_EQ(a[i].sphericity, b[i].sphericity);
+    EXPECT_EQ(a[i].meanDensity, b[i].meanDensity);
+    EXPECT_EQ(a[i].distanceToSurface, b[i].distanceToSurface);
+  }
+}
+
+}  // namespace
+
+// The validation flow of bench/pore_accuracy_bench.cpp on three 128^3 phantoms, derived defaults.
+TEST(PoreAccuracy, PhantomsRecallPrecisionAndVolume) {
+  std::vector<sparse::TruthPore> truth;
+  std::vector<sparse::Pore> found;
+  for (int seed = 1; seed <= 3; ++seed) {
+    io::PhantomOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    io::PhantomSource source(o);
+    const sparse::Volume v = sparse::ingest(source);
+    const sparse::ScanAnalysis an = sparse::analyzeScan(v, sparse::ScanCache(false));
+    const sparse::PoreSettings s = sparse::derivePoreSettings(an.histograms, v.scan().voxelCount());
+    ASSERT_GE(s.features.minSize, 1);
+    ASSERT_FALSE(s.features.thresholds.empty());
+    const sparse::FeatureSize fs = sparse::computeFeatureSize(v, an.stats, s.features);
+    const std::vector<sparse::Pore> pores = sparse::findPores(v, fs, s.pores);
+    // Keep the phantoms apart in index space so pores of different seeds never match.
+    const double shift = (seed - 1) * 1e6;
+    const nlohmann::json t = io::phantomTruth(source);
+    for (const auto& g : t["groups"]) {
+      sparse::TruthPore tp;
+      tp.group = g["group"].get<int>() + seed * 100000;
+      tp.volumeVoxels = g["volume_voxels"].get<double>();
+      double w = 0;
+      for (const auto& p : t["pores"])
+        if (p["group"] == g["group"]) {
+          const double vol = p["volume_voxels"].get<double>();
+          for (int k = 0; k < 3; ++k) tp.center[k] += vol * p["center_index"][k].get<double>();
+          w += vol;
+        }
+      ASSERT_GT(w, 0);
+      for (int k = 0; k < 3; ++k) tp.center[k] = tp.center[k] / w + (k == 0 ? shift : 0.0);
+      truth.push_back(tp);
+    }
+    for (auto p : pores) {
+      p.centroidIndex[0] += shift;
+      found.push_back(p);
+    }
+  }
+  const sparse::PoreValidation val = sparse::validatePores(truth, found);
+  std::cout << "Pores in 3 phantoms of 128^3, derived defaults:\n" << val.table() << std::flush;
+  const auto& big = val.atLeast1_5;
+  EXPECT_GT(big.truth, 30);
+  EXPECT_GE(big.recall(), 0.9);
+  EXPECT_GE(big.precision(), 0.9);
+  EXPECT_LT(big.meanAbsVolumeError, 0.15);
+}
+
+// One sphere pore of radius 4 in a block of material, blurred, noise free.
+TEST(Pores, SpherePoreMeasurements) {
+  const Dims n = {48, 44, 40};
+  const Vec lo = {7.5, 7.5, 7.5}, hi = {40.5, 36.5, 32.5};
+  const Sphere s{{18.3, 21.6, 20.2}, 4.0};
+  const Result r = findPores(n, render(n, lo, hi, {s}, true));
+  ASSERT_EQ(r.pores.size(), 1u);
+  const sparse::Pore& p = r.pores[0];
+  const double r3 = s.r * s.r * s.r;
+  std::cout << "sphere r=4: voxels " << p.voxels << ", volume " << p.volumeVoxels << " (exact "
+            << 4.0 / 3.0 * M_PI * r3 << "), area " << p.surfaceArea << " (exact " << 4 * M_PI * s.r * s.r
+            << "), sphericity " << p.sphericity << ", mean density " << p.meanDensity << ", distance "
+            << p.distanceToSurface << "\n";
+  EXPECT_EQ(p.id, 1);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(p.centroidIndex[a], s.c[a], 0.1) << a;
+    EXPECT_NEAR(p.centroidWorld[a], s.c[a], 0.1) << a;
+    EXPECT_LE(p.bboxMin[a], std::ceil(s.c[a] - s.r + 0.5));
+    EXPECT_GE(p.bboxMax[a], std::floor(s.c[a] + s.r - 0.5));
+  }
+  EXPECT_NEAR(p.volumeVoxels, 4.0 / 3.0 * M_PI * r3, 0.05 * 4.0 / 3.0 * M_PI * r3);
+  EXPECT_DOUBLE_EQ(p.volume, p.volumeVoxels);
+  EXPECT_NEAR(p.equivalentDiameter, 2 * s.r, 0.05 * 2 * s.r);
+  EXPECT_GT(p.sphericity, 0.8);
+  EXPECT_LT(p.sphericity, 1.2);
+  EXPECT_NEAR(p.surfaceArea, 4 * M_PI * s.r * s.r, 0.2 * 4 * M_PI * s.r * s.r);
+  // The pore's voxels are below the ISO-50 threshold; most of them sit at the gas level.
+  EXPECT_GT(p.meanDensity, kGas - 1);
+  EXPECT_LT(p.meanDensity, kGas + 0.25 * (kMaterial - kGas));
+  const double faceDistance = s.c[0] - lo[0];  // the nearest face is x = 7.5
+  EXPECT_NEAR(p.distanceToSurface, faceDistance - s.r, 1.5);
+}
+
+// A pore with a single voxel of material between it and the outside air stays a pore.
+TEST(Pores, PoreOneVoxelUnderTheSurfaceStaysAPore) {
+  const Dims n = {48, 40, 40};
+  const Vec lo = {7.5, 3.5, 3.5}, hi = {44.5, 36.5, 36.5};  // material x = 8..44
+  const Sphere s{{12.0, 20.0, 20.0}, 3.0};                 // pore x = 9..15: wall x = 8, air x = 7
+  const auto voxels = render(n, lo, hi, {s}, false);
+  ASSERT_EQ(voxels[(20 * n[1] + 20) * n[0] + 8], kMaterial);
+  ASSERT_EQ(voxels[(20 * n[1] + 20) * n[0] + 9], kGas);
+  ASSERT_EQ(voxels[(20 * n[1] + 20) * n[0] + 7], kAir);
+  for (bool c26 : {false, true}) {
+    const Result r = findPores(n, voxels, c26);
+    ASSERT_EQ(r.pores.size(), 1u) << (c26 ? "26" : "6");
+    const auto& p = r.pores[0];
+    EXPECT_EQ(p.bboxMin[0], 9);
+    EXPECT_EQ(p.bboxMax[0], 15);
+    EXPECT_NEAR(p.centroidIndex[0], 12.0, 1e-9);
+    EXPECT_NE(r.fs.regionOf(9, 20, 20), r.fs.regionOf(7, 20, 20));
+    EXPECT_TRUE(r.fs.regions()[r.fs.regionOf(7, 20, 20)].touchesBorder);
+    EXPECT_FALSE(r.fs.regions()[p.region].touchesBorder);
+    // Centroid 12 to the air at x = 7, less the equivalent radius (about 3).
+    EXPECT_GE(p.distanceToSurface, 0.0);
+    EXPECT_NEAR(p.distanceToSurface, 5.0 - 0.5 * p.equivalentDiameter, 1e-9);
+  }
+}
+
+// A pore cut by the scan's border is outside air, not a pore; the one inside still is.
+TEST(Pores, PoreCutByTheScanBorderIsNotAPore) {
+  const Dims n = {40, 32, 32};
+  const Vec lo = {-10, -10, -10}, hi = {50, 50, 50};  // material fills the scan
+  const Sphere cut{{1.0, 16.0, 16.0}, 3.0}, inside{{25.0, 16.0, 16.0}, 3.0};
+  const Result r = findPores(n, render(n, lo, hi, {cut, inside}, false));
+  ASSERT_EQ(r.pores.size(), 1u);
+  EXPECT_NEAR(r.pores[0].centroidIndex[0], 25.0, 1e-9);
+  EXPECT_TRUE(r.fs.regions()[r.fs.regionOf(0, 16, 16)].touchesBorder);
+  EXPECT_EQ(r.fs.regions()[r.fs.regionOf(0, 16, 16)].materialClass, 0);
+  // The cut pore is the outside air: the inside pore's distance is measured to it.
+  EXPECT_NEAR(r.pores[0].distanceToSurface, (25.0 - 4.0) - 0.5 * r.pores[0].equivalentDiameter, 1e-9);
+}
+
+// Ids 1, 2 in block order (Z blocks outermost), and the same pores for 1 and 2 threads.
+TEST(Pores, TwoPoresIdsInBlockOrderAndThreadIndependent) {
+  const Dims n = {48, 40, 40};
+  const Vec lo = {3.5, 3.5, 3.5}, hi = {43.5, 35.5, 35.5};
+  const Sphere a{{35.2, 10.4, 10.1}, 3.0}, b{{10.3, 28.8, 28.6}, 2.5};  // a: block z 1; b: block z 3
+  const auto voxels = render(n, lo, hi, {b, a}, true);
+  std::vector<sparse::Pore> first;
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const Result r = findPores(n, voxels);
+    ASSERT_EQ(r.pores.size(), 2u);
+    EXPECT_EQ(r.pores[0].id, 1);
+    EXPECT_EQ(r.pores[1].id, 2);
+    EXPECT_NEAR(r.pores[0].centroidIndex[0], a.c[0], 0.2);
+    EXPECT_NEAR(r.pores[0].centroidIndex[2], a.c[2], 0.2);
+    EXPECT_NEAR(r.pores[1].centroidIndex[0], b.c[0], 0.2);
+    EXPECT_NEAR(r.pores[1].centroidIndex[2], b.c[2], 0.2);
+    EXPECT_GT(r.pores[0].volumeVoxels, r.pores[1].volumeVoxels);
+    if (first.empty()) first = r.pores;
+    else expectSamePores(r.pores, first);
+  }
+}
+
+// Spacing scales volume and world centroid; index-space figures stay the same.
+TEST(Pores, AnisotropicSpacingScalesVolumeAndCentroid) {
+  const Dims n = {40, 36, 32};
+  const Vec lo = {3.5, 3.5, 3.5}, hi = {35.5, 31.5, 27.5};
+  const auto voxels = render(n, lo, hi, {{{20.3, 17.6, 15.2}, 3.5}}, true);
+  const Result iso = findPores(n, voxels);
+  const Vec spacing = {0.5, 0.8, 1.7}, origin = {10.0, -5.0, 3.25};
+  const Result aniso = findPores(n, voxels, false, spacing, origin);
+  ASSERT_EQ(iso.pores.size(), 1u);
+  ASSERT_EQ(aniso.pores.size(), 1u);
+  const auto &p = iso.pores[0], &q = aniso.pores[0];
+  const double cell = spacing[0] * spacing[1] * spacing[2];
+  EXPECT_EQ(q.voxels, p.voxels);
+  EXPECT_NEAR(q.volumeVoxels, p.volumeVoxels, 1e-9 * p.volumeVoxels);
+  EXPECT_NEAR(q.volume, p.volume * cell, 1e-9 * p.volume);
+  EXPECT_NEAR(q.equivalentDiameter, std::cbrt(6 * q.volume / M_PI), 1e-9);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_DOUBLE_EQ(q.centroidIndex[a], p.centroidIndex[a]);
+    EXPECT_NEAR(q.centroidWorld[a], origin[a] + p.centroidIndex[a] * spacing[a], 1e-9);
+  }
+  EXPECT_NE(q.surfaceArea, p.surfaceArea);
+}
