@@ -5,7 +5,7 @@
 // integer difference. A block is active when any entry its value range touches is visible —
 // including the entries a linear lookup interpolates with — over the block and its 26 neighbours
 // (a trilinear sample near a face blends the neighbour's voxels). Iso mode: a block is active when
-// the iso value lies in the range of the block and its neighbours.
+// its or a neighbour's max reaches the iso value (a ray starting inside material hits at once).
 #pragma once
 #include <array>
 #include <cstdint>

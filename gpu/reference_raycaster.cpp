@@ -1,0 +1,269 @@
+// The CPU reference raycaster (see gpu/render_params.h for the conventions).
+//
+// NOTE FOR THE GL RAYCASTER — details render_params.h leaves open, decided here:
+// 1. Samples: t_k = t0 + (k + j) * step for k = 0, 1, ... while t_k <= t1, where [t0, t1] is the
+//    ray's interval in the (clipped) box; computed as t0 + (k + j) * step, not by accumulation.
+// 2. Clip box: index-space min..max are voxel centres, and the box is extended by half a voxel
+//    like the volume box: world [origin + (min - 0.5) * spacing, origin + (max + 0.5) * spacing],
+//    intersected with the volume box (min 0, max dims-1 clips nothing). An empty box draws only
+//    the background.
+// 3. "Enters through a face of the clip box": clip enabled, intersectBox on the clipped box gives
+//    entryAxis >= 0, and that face of the clip box lies strictly inside the volume box (a clip
+//    face coinciding with the volume's face is not a clip face). A camera inside gets no layer.
+// 4. The layer is measured along the ray from the entry point: a sample is in it when
+//    t - t0 < max(clip.layer, step) (strict), so with layer 0 exactly the first sample (k = 0) is.
+//    Only when clip.illuminated; otherwise the layer is not special.
+// 5. Normalized density t = clamp((v - vmin) / (vmax - vmin), 0, 1), vmin/vmax the scan's
+//    range as read (VolumeInfo::minValue/maxValue); t = 0 for a constant scan (vmax <= vmin).
+//    The table is tf.lookupTable(vmin, vmax, 256) as floats; the lookup blends entries floor(255 t)
+//    and floor(255 t) + 1 with weight frac(255 t) (what GL_LINEAR gives at u = t*255/256 + 0.5/256).
+// 6. Shading: dvr = unshaded (colour = TF rgb). dvr-shaded and gm-modulated are Phong-shaded.
+//    The light and view vectors are the ray's own direction (per pixel, not the camera forward),
+//    so h = l and colour = rgb (ka + kd d) + ks d^shininess with d = |n . dir|. No clamp per
+//    sample: values above 1 are only clamped when the pixel is written. No normal (zero gradient):
+//    colour = rgb * ka, no specular.
+// 7. gm-modulated: alpha = TF alpha * min(1, |g| / gradientMax) BEFORE the opacity correction;
+//    factor 0 when gradientMax <= 0. In the illuminated clip layer the factor is 1 (the face acts
+//    as a full boundary) and the normal is the face's.
+// 8. Opacity correction 1 - (1 - a)^stepVoxels; compositing C += (1 - A) a' rgb', A += (1 - A) a';
+//    the test A >= earlyTermination is made after compositing a sample. Samples with a = 0 are skipped.
+// 9. iso: sample k is the hit when v_k >= isoValue (value as read, trilinear). For k > 0, bisection
+//    on [t_{k-1}, t_k]: m = midpoint, v(m) >= iso ? b = m : a = m, isoRefinement times; the hit is
+//    the final b (a point with v >= iso). A hit at k = 0 (the ray starts in material, e.g. at a cut)
+//    is not refined. The hit is lit with the rules above (layer test with the hit's t); colour = the
+//    LUT at the iso value's normalized density (white when the TF has no points), alpha 1.
+// 10. Background: out.rgb = C + (1 - A) bg.rgb * bg.a, out.a = A + (1 - A) bg.a (premultiplied).
+//    RGBA8: floor(clamp(c, 0, 1) * 255 + 0.5).
+#include "gpu/reference_raycaster.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
+
+#include "gpu/frame_geometry.h"
+#include "gpu/volume_sampler.h"
+#include "sparse/volume_grid.h"
+
+namespace ctvdb::gpu {
+namespace {
+
+struct Frame {
+  FrameGeometry g;
+  Vec3 lo, hi;                 // the box rays are cut to (volume box, clipped)
+  bool empty = false;
+  bool clipFace[3][2] = {};    // [axis][0: low face, 1: high face] is a clip face
+  double step = 1.0;           // world units
+  double layerDepth = 0.0;     // world units
+  std::vector<std::array<float, 4>> lut;
+  double vmin = 0, vmax = 0;
+  Vec3 origin, invSpacing;
+};
+
+double normalizedDensity(const Frame& f, double v) {
+  const double range = f.vmax - f.vmin;
+  if (!(range > 0)) return 0.0;
+  return std::clamp((v - f.vmin) / range, 0.0, 1.0);
+}
+
+std::array<double, 4> lookup(const Frame& f, double t) {
+  const int n = static_cast<int>(f.lut.size());
+  if (n == 1) return {f.lut[0][0], f.lut[0][1], f.lut[0][2], f.lut[0][3]};
+  const double x = t * (n - 1);
+  const int i0 = std::clamp(static_cast<int>(std::floor(x)), 0, n - 2);
+  const double w = std::clamp(x - i0, 0.0, 1.0);
+  std::array<double, 4> c;
+  for (int k = 0; k < 4; ++k) c[k] = (1.0 - w) * f.lut[i0][k] + w * f.lut[i0 + 1][k];
+  return c;
+}
+
+std::uint8_t toByte(double c) {
+  const double x = c * 255.0 + 0.5;
+  if (!(x > 0.0)) return 0;  // also NaN
+  if (x >= 255.0) return 255;
+  return static_cast<std::uint8_t>(std::floor(x));
+}
+
+// Phong with a headlight along the ray; normal null: ambient only.
+std::array<double, 3> shade(const std::array<double, 4>& rgba, const double* normal, const Vec3& dir,
+                            const Lighting& light) {
+  if (!normal) return {rgba[0] * light.ka, rgba[1] * light.ka, rgba[2] * light.ka};
+  const double d = std::abs(normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2]);
+  const double diffuse = light.ka + light.kd * d, spec = light.ks * std::pow(d, light.shininess);
+  return {rgba[0] * diffuse + spec, rgba[1] * diffuse + spec, rgba[2] * diffuse + spec};
+}
+
+template <typename Sampler>
+void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D& tf, double gradientMax,
+                 const RenderParams& p, int x, int y, std::uint8_t* out) {
+  double C[3] = {0, 0, 0}, A = 0;
+  const Vec3 dir = f.g.rayDirection(x, y);
+  double t0 = 0, t1 = 0;
+  int axis = -1, sign = 0;
+  if (!f.empty && intersectBox(f.g.eye, dir, f.lo, f.hi, &t0, &t1, &axis, &sign)) {
+    const bool clipEntry = p.clip.enabled && p.clip.illuminated && axis >= 0 && f.clipFace[axis][sign > 0 ? 1 : 0];
+    double faceNormal[3] = {0, 0, 0};
+    if (axis >= 0) faceNormal[axis] = sign;
+    const auto inLayer = [&](double t) { return clipEntry && (t - t0) < f.layerDepth; };
+    const double j = p.jitter ? jitterOffset(x, y, f.g.width, p.jitterSeed) : 0.0;
+    const auto position = [&](double t) {
+      std::array<double, 3> q;
+      for (int a = 0; a < 3; ++a) q[a] = (f.g.eye[a] + t * dir[a] - f.origin[a]) * f.invSpacing[a];
+      return q;
+    };
+    const double sv = p.stepVoxels;
+
+    if (p.mode == RenderMode::Iso) {
+      double prev = 0;
+      for (std::int64_t k = 0;; ++k) {
+        const double t = t0 + (static_cast<double>(k) + j) * f.step;
+        if (!(t <= t1)) break;
+        if (s.value(position(t)) >= p.isoValue) {
+          double a = prev, b = t;
+          if (k > 0)
+            for (int r = 0; r < p.isoRefinement; ++r) {
+              const double m = 0.5 * (a + b);
+              if (s.value(position(m)) >= p.isoValue) b = m;
+              else a = m;
+            }
+          std::array<double, 4> rgba{1, 1, 1, 1};
+          if (!tf.points.empty()) rgba = lookup(f, normalizedDensity(f, p.isoValue));
+          std::array<double, 3> colour;
+          if (inLayer(b)) {
+            colour = shade(rgba, faceNormal, dir, p.light);
+          } else {
+            const auto smp = s.sample(position(b));
+            const double m = smp.magnitude();
+            double n[3];
+            if (m > 0)
+              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+          }
+          for (int c = 0; c < 3; ++c) C[c] = colour[c];
+          A = 1.0;
+          break;
+        }
+        prev = t;
+      }
+    } else {
+      const bool shaded = p.mode != RenderMode::Dvr;
+      const bool gm = p.mode == RenderMode::GmModulated;
+      for (std::int64_t k = 0;; ++k) {
+        const double t = t0 + (static_cast<double>(k) + j) * f.step;
+        if (!(t <= t1)) break;
+        const auto q = position(t);
+        const std::array<double, 4> rgba = lookup(f, normalizedDensity(f, s.value(q)));
+        double alpha = rgba[3];
+        if (!(alpha > 0)) continue;
+        std::array<double, 3> colour{rgba[0], rgba[1], rgba[2]};
+        if (shaded) {
+          if (inLayer(t)) {
+            colour = shade(rgba, faceNormal, dir, p.light);
+          } else {
+            const auto smp = s.sample(q);
+            const double m = smp.magnitude();
+            if (gm) alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
+            if (!(alpha > 0)) continue;
+            double n[3];
+            if (m > 0)
+              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+          }
+        }
+        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
+        const double w = (1.0 - A) * a;
+        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
+        A += w;
+        if (A >= p.earlyTermination) break;
+      }
+    }
+  }
+  const auto& bg = p.background;
+  for (int c = 0; c < 3; ++c) out[c] = toByte(C[c] + (1.0 - A) * bg[c] * bg[3]);
+  out[3] = toByte(A + (1.0 - A) * bg[3]);
+}
+
+Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const RenderParams& p) {
+  const io::ScanInfo& scan = volume.scan();
+  Frame f;
+  f.g = frameGeometry(scan, p);
+  f.lo = f.g.boxMin;
+  f.hi = f.g.boxMax;
+  if (p.clip.enabled) {
+    for (int a = 0; a < 3; ++a) {
+      const double c0 = std::min(p.clip.min[a], p.clip.max[a]), c1 = std::max(p.clip.min[a], p.clip.max[a]);
+      const double wlo = scan.origin[a] + (c0 - 0.5) * scan.spacing[a];
+      const double whi = scan.origin[a] + (c1 + 0.5) * scan.spacing[a];
+      f.clipFace[a][0] = wlo > f.g.boxMin[a];
+      f.clipFace[a][1] = whi < f.g.boxMax[a];
+      f.lo[a] = std::max(f.lo[a], wlo);
+      f.hi[a] = std::min(f.hi[a], whi);
+      if (!(f.lo[a] <= f.hi[a])) f.empty = true;
+    }
+  }
+  const double minSpacing = std::min({scan.spacing[0], scan.spacing[1], scan.spacing[2]});
+  f.step = p.stepVoxels * minSpacing;
+  if (!(f.step > 0) || !std::isfinite(f.step)) throw std::invalid_argument("stepVoxels must be positive and finite");
+  f.layerDepth = std::max(p.clip.layer, f.step);
+  f.vmin = volume.info().minValue;
+  f.vmax = volume.info().maxValue;
+  f.lut = tf.lookupTable(f.vmin, f.vmax, 256);
+  for (int a = 0; a < 3; ++a) {
+    f.origin[a] = scan.origin[a];
+    f.invSpacing[a] = 1.0 / scan.spacing[a];
+  }
+  return f;
+}
+
+}  // namespace
+
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, double gradientMax,
+                      const RenderParams& params) {
+  if (params.width < 1 || params.height < 1) throw std::invalid_argument("image size must be positive");
+  const Frame frame = makeFrame(volume, tf, params);
+  Image image;
+  image.width = params.width;
+  image.height = params.height;
+  image.rgba.assign(static_cast<std::size_t>(image.width) * image.height * 4, 0);
+  sparse::visitGrid(volume, [&](const auto& grid) {
+    using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
+    const sparse::BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
+    const VolumeSampler<TreeT> sampler(table, volume.scan().spacing, volume.info().offset);
+    tbb::parallel_for(tbb::blocked_range<int>(0, image.height), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y != rows.end(); ++y)
+        for (int x = 0; x < image.width; ++x)
+          renderPixel(sampler, frame, tf, gradientMax, params, x, y,
+                      &image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4]);
+    });
+  });
+  return image;
+}
+
+double psnr(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height || a.rgba.size() != b.rgba.size())
+    throw std::invalid_argument("psnr: images of different sizes");
+  double se = 0;
+  const std::size_t n = a.rgba.size() / 4;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double d = static_cast<double>(a.rgba[i * 4 + c]) - b.rgba[i * 4 + c];
+      se += d * d;
+    }
+  if (se == 0 || n == 0) return std::numeric_limits<double>::infinity();
+  const double mse = se / (3.0 * static_cast<double>(n));
+  return 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+int maxDifference(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height || a.rgba.size() != b.rgba.size())
+    throw std::invalid_argument("maxDifference: images of different sizes");
+  int m = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i) m = std::max(m, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  return m;
+}
+
+}  // namespace ctvdb::gpu

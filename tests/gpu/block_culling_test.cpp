@@ -1,0 +1,214 @@
+// Block culling against brute force: a block that any voxel or trilinear sample of its
+// neighbourhood makes visible must be active (no false negatives), and hidden air stays culled.
+#include "gpu/block_culling.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "io/memory_source.h"
+#include "io/transfer_function_1d.h"
+#include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/volume.h"
+
+using namespace ctvdb;
+using gpu::OpacitySat1D;
+
+namespace {
+
+struct Dense {
+  io::ScanInfo info;
+  std::vector<std::uint16_t> v;
+  double at(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    x = std::clamp<std::int64_t>(x, 0, info.dims[0] - 1);
+    y = std::clamp<std::int64_t>(y, 0, info.dims[1] - 1);
+    z = std::clamp<std::int64_t>(z, 0, info.dims[2] - 1);
+    return v[static_cast<std::size_t>((z * info.dims[1] + y) * info.dims[0] + x)];
+  }
+  double trilinear(double x, double y, double z) const {
+    const double p[3] = {x, y, z};
+    std::int64_t b[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+      b[a] = static_cast<std::int64_t>(std::floor(p[a]));
+      f[a] = p[a] - b[a];
+    }
+    double s = 0;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k)
+          s += (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]) * at(b[0] + i, b[1] + j, b[2] + k);
+    return s;
+  }
+};
+
+// Blocks of random constants, noisy blocks and air; dims not multiples of 8.
+Dense randomScan(std::mt19937& rng, std::array<std::int64_t, 3> dims) {
+  Dense d;
+  d.info.dims = dims;
+  d.info.type = io::VoxelType::UInt16;
+  std::uniform_int_distribution<int> kind(0, 3), level(0, 1000), noise(-60, 60);
+  std::vector<int> blockKind, blockLevel;
+  const std::int64_t nb = ((dims[0] + 7) / 8) * ((dims[1] + 7) / 8) * ((dims[2] + 7) / 8);
+  for (std::int64_t i = 0; i < nb; ++i) {
+    blockKind.push_back(kind(rng));
+    blockLevel.push_back(level(rng));
+  }
+  d.v.resize(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]));
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < dims[2]; ++z)
+    for (std::int64_t y = 0; y < dims[1]; ++y)
+      for (std::int64_t x = 0; x < dims[0]; ++x) {
+        const std::int64_t b = ((z / 8) * ((dims[1] + 7) / 8) + y / 8) * ((dims[0] + 7) / 8) + x / 8;
+        int value = 0;
+        if (blockKind[b] == 1) value = blockLevel[b];
+        else if (blockKind[b] >= 2) value = std::clamp(blockLevel[b] + noise(rng), 0, 1000);
+        d.v[i++] = static_cast<std::uint16_t>(value);
+      }
+  return d;
+}
+
+// Narrow opaque spikes and zero-opacity gaps, so that interpolation between entries matters.
+io::TransferFunction1D randomTf(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  io::TransferFunction1D tf;
+  const int spikes = 1 + static_cast<int>(u(rng) * 3);
+  for (int s = 0; s < spikes; ++s) {
+    const double c = u(rng), w = 0.003 + 0.02 * u(rng);
+    tf.points.push_back({c - w, {1, 1, 1, 0}});
+    tf.points.push_back({c, {1, 1, 1, 0.5 + 0.5 * u(rng)}});
+    tf.points.push_back({c + w, {1, 1, 1, 0}});
+  }
+  std::sort(tf.points.begin(), tf.points.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
+  return tf;
+}
+
+// The TF's opacity at normalized density t, as a linear lookup between entry centres does it.
+double lutAlpha(const std::vector<float>& alpha, double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * (alpha.size() - 1);
+  const std::size_t i0 = static_cast<std::size_t>(std::floor(x));
+  const std::size_t i1 = std::min(alpha.size() - 1, i0 + 1);
+  const double f = x - i0;
+  return (1 - f) * alpha[i0] + f * alpha[i1];
+}
+
+}  // namespace
+
+TEST(OpacitySat1D, CountsEntriesTouchedByLinearLookup) {
+  std::vector<float> alpha(256, 0.0f);
+  alpha[100] = 0.5f;
+  const OpacitySat1D sat(alpha);
+  EXPECT_TRUE(sat.anyVisible(100 / 255.0, 100 / 255.0));
+  EXPECT_TRUE(sat.anyVisible(99.5 / 255.0, 99.6 / 255.0));   // blends 99 and 100
+  EXPECT_TRUE(sat.anyVisible(100.2 / 255.0, 100.3 / 255.0)); // blends 100 and 101
+  EXPECT_FALSE(sat.anyVisible(98.2 / 255.0, 98.9 / 255.0));
+  EXPECT_FALSE(sat.anyVisible(101.1 / 255.0, 0.9));
+  EXPECT_TRUE(sat.anyVisible(0.0, 1.0));
+  EXPECT_FALSE(sat.anyVisible(-5.0, 0.0));  // clamped to entry 0
+  EXPECT_FALSE(OpacitySat1D(std::vector<float>(256, 0.0f)).anyVisible(0.0, 1.0));
+}
+
+TEST(BlockCulling, NoFalseNegativesOnRandomScansAndTfs) {
+  std::mt19937 rng(12345);
+  for (int trial = 0; trial < 6; ++trial) {
+    SCOPED_TRACE(trial);
+    const Dense d = randomScan(rng, {21, 19, 13});
+    io::MemorySource<std::uint16_t> source(d.info, d.v);
+    const sparse::Volume volume = sparse::ingest(source);
+    const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+    const double vmin = volume.info().minValue, vmax = volume.info().maxValue;
+    const io::TransferFunction1D tf = randomTf(rng);
+    std::vector<float> alpha;
+    for (const auto& e : tf.lookupTable(vmin, vmax)) alpha.push_back(e[3]);
+    const auto active = gpu::activeBlocks(stats, OpacitySat1D(alpha), vmin, vmax);
+    ASSERT_EQ(static_cast<std::int64_t>(active.size()), stats.size());
+    const auto norm = [&](double v) { return (v - vmin) / (vmax - vmin); };
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int needed = 0, activeCount = 0;
+    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+          const std::int64_t b[3] = {bx, by, bz};
+          bool need = false;
+          // Every voxel of the block and its 26 neighbours.
+          for (std::int64_t z = 8 * bz - 8; z < 8 * bz + 16 && !need; ++z)
+            for (std::int64_t y = 8 * by - 8; y < 8 * by + 16 && !need; ++y)
+              for (std::int64_t x = 8 * bx - 8; x < 8 * bx + 16 && !need; ++x) {
+                if (x < 0 || y < 0 || z < 0 || x >= d.info.dims[0] || y >= d.info.dims[1] || z >= d.info.dims[2]) continue;
+                need = lutAlpha(alpha, norm(d.at(x, y, z))) > 0;
+              }
+          // Trilinear samples anywhere in the block's cells (voxel centres +- half a voxel).
+          for (int s = 0; s < 400 && !need; ++s) {
+            double p[3];
+            for (int a = 0; a < 3; ++a)
+              p[a] = std::clamp(8.0 * b[a] - 0.5 + 8.0 * u(rng), 0.0, static_cast<double>(d.info.dims[a] - 1));
+            need = lutAlpha(alpha, norm(d.trilinear(p[0], p[1], p[2]))) > 0;
+          }
+          const bool act = active[stats.index(bx, by, bz)] != 0;
+          needed += need;
+          activeCount += act;
+          if (need) EXPECT_TRUE(act) << "block " << bx << "," << by << "," << bz;
+        }
+    EXPECT_LE(needed, activeCount);
+  }
+}
+
+TEST(BlockCulling, HiddenAirStaysCulled) {
+  Dense d;
+  d.info.dims = {40, 40, 40};
+  d.info.type = io::VoxelType::UInt16;
+  d.v.assign(40 * 40 * 40, 0);
+  for (std::int64_t z = 0; z < 16; ++z)
+    for (std::int64_t y = 0; y < 16; ++y)
+      for (std::int64_t x = 0; x < 16; ++x) d.v[(z * 40 + y) * 40 + x] = static_cast<std::uint16_t>(800 + (x * 7 + y * 3) % 50);
+  io::MemorySource<std::uint16_t> source(d.info, d.v);
+  const sparse::Volume volume = sparse::ingest(source);
+  const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+  const double vmin = volume.info().minValue, vmax = volume.info().maxValue;
+  ASSERT_EQ(vmin, 0.0);
+  std::vector<float> alpha;
+  for (const auto& e : io::transferFunctionPreset("part").lookupTable(vmin, vmax)) alpha.push_back(e[3]);
+  const auto active = gpu::activeBlocks(stats, OpacitySat1D(alpha), vmin, vmax);
+  // Material in blocks 0..1 per axis: blocks 0..2 are active (neighbours), 3..4 are pure air.
+  int count = 0;
+  for (std::int64_t bz = 0; bz < 5; ++bz)
+    for (std::int64_t by = 0; by < 5; ++by)
+      for (std::int64_t bx = 0; bx < 5; ++bx) {
+        const bool expect = bx <= 2 && by <= 2 && bz <= 2;
+        EXPECT_EQ(active[stats.index(bx, by, bz)] != 0, expect) << bx << "," << by << "," << bz;
+        count += active[stats.index(bx, by, bz)];
+      }
+  EXPECT_EQ(count, 27);
+  // Transparent everywhere: nothing is active.
+  const auto none = gpu::activeBlocks(stats, OpacitySat1D(std::vector<float>(256, 0.0f)), vmin, vmax);
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
+}
+
+TEST(BlockCulling, IsoBlocksReachTheIsoValueInTheirNeighbourhood) {
+  std::mt19937 rng(99);
+  const Dense d = randomScan(rng, {30, 17, 20});
+  io::MemorySource<std::uint16_t> source(d.info, d.v);
+  const sparse::Volume volume = sparse::ingest(source);
+  const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+  for (double iso : {0.0, 250.0, 499.5, 1000.0}) {
+    const auto active = gpu::activeBlocksIso(stats, iso);
+    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+          double lo = 1e300, hi = -1e300;
+          for (std::int64_t z = 8 * bz - 8; z < 8 * bz + 16; ++z)
+            for (std::int64_t y = 8 * by - 8; y < 8 * by + 16; ++y)
+              for (std::int64_t x = 8 * bx - 8; x < 8 * bx + 16; ++x) {
+                if (x < 0 || y < 0 || z < 0 || x >= d.info.dims[0] || y >= d.info.dims[1] || z >= d.info.dims[2]) continue;
+                lo = std::min(lo, d.at(x, y, z));
+                hi = std::max(hi, d.at(x, y, z));
+              }
+          EXPECT_EQ(active[stats.index(bx, by, bz)] != 0, iso <= hi) << iso << " " << bx << "," << by << "," << bz;
+        }
+  }
+}
