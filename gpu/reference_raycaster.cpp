@@ -232,7 +232,7 @@ Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D
   sparse::visitGrid(volume, [&](const auto& grid) {
     using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
     const sparse::BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
-    const VolumeSampler<TreeT> sampler(table, volume.scan().spacing, volume.info().offset);
+    const VolumeSampler<TreeT> sampler(table, volume.scan().spacing, volume.info().offset, volume.info().scale);
     tbb::parallel_for(tbb::blocked_range<int>(0, image.height), [&](const tbb::blocked_range<int>& rows) {
       for (int y = rows.begin(); y != rows.end(); ++y)
         for (int x = 0; x < image.width; ++x)

@@ -20,8 +20,8 @@ class VolumeSampler {
   using Table = sparse::BlockTable<TreeT>;
   using ValueT = typename TreeT::ValueType;
 
-  VolumeSampler(const Table& table, const std::array<double, 3>& spacing, double offset)
-      : table_(table), full_(table, sparse::GradientScale(spacing)), offset_(offset) {
+  VolumeSampler(const Table& table, const std::array<double, 3>& spacing, double offset, double scale = 1.0)
+      : table_(table), full_(table, sparse::GradientScale(spacing)), offset_(offset), scale_(scale) {
     for (int a = 0; a < 3; ++a) {
       dims_[a] = table.dims()[a];
       hi_[a] = static_cast<double>(dims_[a]);
@@ -57,7 +57,7 @@ class VolumeSampler {
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j) zr[i][j] = wz0 * v[i][j][0] + wz1 * v[i][j][1];
     const double s = wx0 * (wy0 * zr[0][0] + wy1 * zr[0][1]) + wx1 * (wy0 * zr[1][0] + wy1 * zr[1][1]);
-    return s - offset_;
+    return (s - offset_) * scale_;
   }
 
   // Value (as read) and gradient (world units: central differences of trilinear samples one voxel
@@ -65,14 +65,16 @@ class VolumeSampler {
   sparse::TrilinearSample sample(const std::array<double, 3>& q) const {
     sparse::TrilinearSample s =
         full_.sample(std::clamp(q[0], -1.0, hi_[0]), std::clamp(q[1], -1.0, hi_[1]), std::clamp(q[2], -1.0, hi_[2]));
-    s.value -= offset_;
+    s.value = (s.value - offset_) * scale_;
+    for (auto& g : s.gradient) g *= scale_;
+    s.magnitude2 *= scale_ * scale_;
     return s;
   }
 
  private:
   const Table& table_;
   sparse::TrilinearSampler<TreeT> full_;
-  double offset_;
+  double offset_, scale_;
   std::int64_t dims_[3];
   double hi_[3];
 };

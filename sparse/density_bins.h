@@ -6,27 +6,28 @@
 #include <vector>
 
 #include "sparse/histogram.h"
+#include "sparse/volume.h"
 
 namespace ctvdb::sparse {
 
 template <typename ValueT>
 class DensityBins {
  public:
-  DensityBins(double offset, double vmin, double vmax) : offset_(offset), vmin_(vmin), vmax_(vmax) {
+  explicit DensityBins(const VolumeInfo& info) : info_(info) {
     if constexpr (std::is_integral_v<ValueT>) {
       lut_.resize(std::size_t(1) << (8 * sizeof(ValueT)));
       for (std::size_t s = 0; s < lut_.size(); ++s)
-        lut_[s] = static_cast<std::uint8_t>(densityBin(static_cast<double>(s) - offset, vmin, vmax));
+        lut_[s] = static_cast<std::uint8_t>(densityBin(info.toValue(static_cast<double>(s)), info.minValue, info.maxValue));
     }
   }
   template <typename W>
   int operator()(W stored) const {
     if constexpr (std::is_integral_v<ValueT>) return lut_[static_cast<std::size_t>(stored)];
-    else return densityBin(static_cast<double>(stored) - offset_, vmin_, vmax_);
+    else return densityBin(info_.toValue(static_cast<double>(stored)), info_.minValue, info_.maxValue);
   }
 
  private:
-  double offset_, vmin_, vmax_;
+  VolumeInfo info_;
   std::vector<std::uint8_t> lut_;
 };
 

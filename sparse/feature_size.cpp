@@ -28,15 +28,15 @@ constexpr std::uint16_t kOutside = 0xFFFF;
 template <typename ValueT>
 class ClassOf {
  public:
-  ClassOf(const std::vector<double>& thresholds, double offset) : thresholds_(thresholds), offset_(offset) {
+  ClassOf(const std::vector<double>& thresholds, const VolumeInfo& info) : thresholds_(thresholds), info_(info) {
     if constexpr (std::is_integral_v<ValueT>) {
       lut_.resize(std::size_t(1) << (8 * sizeof(ValueT)));
-      for (std::size_t s = 0; s < lut_.size(); ++s) lut_[s] = classOfValue(static_cast<double>(s) - offset);
+      for (std::size_t s = 0; s < lut_.size(); ++s) lut_[s] = classOfValue(info.toValue(static_cast<double>(s)));
     }
   }
   std::uint8_t operator()(ValueT stored) const {
     if constexpr (std::is_integral_v<ValueT>) return lut_[static_cast<std::size_t>(stored)];
-    else return classOfValue(static_cast<double>(stored) - offset_);
+    else return classOfValue(info_.toValue(static_cast<double>(stored)));
   }
   std::uint8_t classOfValue(double v) const {
     std::uint8_t c = 0;
@@ -46,7 +46,7 @@ class ClassOf {
 
  private:
   std::vector<double> thresholds_;
-  double offset_;
+  VolumeInfo info_;
   std::vector<std::uint8_t> lut_;
 };
 
@@ -114,7 +114,7 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
   const auto& dims = table.dims();
   const auto& nb = table.blocks();
   const std::int64_t nBlocks = table.size();
-  const ClassOf<ValueT> classOf(options.thresholds, volume.info().offset);
+  const ClassOf<ValueT> classOf(options.thresholds, volume.info());
   const auto offsets = neighbourOffsets(options.connectivity26, true);
   // Across blocks every offset is needed: a pair of voxels in blocks b and b + D (D forward) may be
   // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
@@ -291,7 +291,7 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
   blocks.clear();
 
   // The density x feature-size histogram.
-  const DensityBins<ValueT> dbin(volume.info().offset, volume.info().minValue, volume.info().maxValue);
+  const DensityBins<ValueT> dbin(volume.info());
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local([] { return std::vector<std::uint64_t>(65536, 0); });
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
     auto& h = local.local();

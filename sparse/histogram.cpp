@@ -36,7 +36,8 @@ Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax,
   const BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
   const GradientScale scale(volume.scan().spacing);
   const VolumeInfo& info = volume.info();
-  const DensityBins<ValueT> dbin(info.offset, info.minValue, info.maxValue);
+  const DensityBins<ValueT> dbin(info);
+  const double gradientScale = info.scale;  // stored units to values as read
   const bool flatGradients = !(gmax > 0.0);
 
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(
@@ -54,6 +55,7 @@ Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax,
           table, b[0], b[1], b[2], scale, p,
           [&](ValueT value, std::int64_t count) { h[dbin(value)] += static_cast<std::uint64_t>(count); },
           [&](W value, double g) {
+            g *= gradientScale;
             // g * 256 / gmax, evaluated in that order, as the definition reads.
             int gb = 0;
             if (!flatGradients) gb = static_cast<int>(std::min(255.0, std::floor(g * 256.0 / gmax)));

@@ -4,6 +4,7 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <future>
@@ -18,17 +19,6 @@ namespace {
 
 constexpr int kLeafDim = 8;
 
-StorageType storageFor(io::VoxelType type) {
-  switch (type) {
-    case io::VoxelType::UInt8: return StorageType::UInt8;
-    case io::VoxelType::Int16:
-    case io::VoxelType::UInt16: return StorageType::UInt16;
-    case io::VoxelType::Float32: return StorageType::Float;
-  }
-  return StorageType::UInt16;
-}
-
-double offsetFor(io::VoxelType type) { return type == io::VoxelType::Int16 ? 32768.0 : 0.0; }
 
 // The outcome of one 8^3 block of a slab.
 template <typename LeafT>
@@ -40,6 +30,7 @@ struct BlockResult {
   double maxValue = -std::numeric_limits<double>::infinity();
   std::int64_t nonFinite = 0;
   std::int64_t firstNonFinite = -1;  // linear index in the scan
+  double maxError = 0.0;             // |value as read - value stored|, when quantizing
 };
 
 template <typename SrcT, typename GridT>
@@ -48,8 +39,18 @@ class SlabBuilder {
   using ValueT = typename GridT::ValueType;
   using LeafT = typename GridT::TreeType::LeafNodeType;
 
-  SlabBuilder(const io::ScanInfo& scan, double offset, ValueT background, std::optional<double> airBelow)
-      : scan_(scan), offset_(offset), background_(background), airBelow_(airBelow) {}
+  SlabBuilder(const io::ScanInfo& scan, double offset, double scale, ValueT background, std::optional<double> airBelow)
+      : scan_(scan), offset_(offset), scale_(scale), background_(background), airBelow_(airBelow) {}
+
+  // The stored value of a value as read (rounded and clamped to integer storage).
+  ValueT toStored(double v) const {
+    if constexpr (std::is_integral_v<ValueT>) {
+      const double s = std::round(v / scale_ + offset_);
+      return static_cast<ValueT>(std::clamp(s, 0.0, static_cast<double>(std::numeric_limits<ValueT>::max())));
+    } else {
+      return static_cast<ValueT>(v);
+    }
+  }
 
   // Builds block (bx, by) of the slab whose first slice is z0 and which holds nz slices.
   void build(const SrcT* slab, std::int64_t z0, std::int64_t nz, std::int64_t bx, std::int64_t by,
@@ -143,10 +144,12 @@ class SlabBuilder {
               v = 0.0;
             }
           }
-          if (airBelow_ && v < *airBelow_) v = static_cast<double>(background_) - offset_;
-          out.minValue = std::min(out.minValue, v);
-          out.maxValue = std::max(out.maxValue, v);
-          const ValueT stored = static_cast<ValueT>(v + offset_);
+          if (airBelow_ && v < *airBelow_) v = (static_cast<double>(background_) - offset_) * scale_;
+          const ValueT stored = toStored(v);
+          const double asRead = (static_cast<double>(stored) - offset_) * scale_;
+          out.maxError = std::max(out.maxError, std::abs(asRead - v));
+          out.minValue = std::min(out.minValue, asRead);
+          out.maxValue = std::max(out.maxValue, asRead);
           values[(x << 6) | (y << 3) | z] = stored;
           if (!haveFirst) {
             first = stored;
@@ -161,19 +164,23 @@ class SlabBuilder {
   }
 
   io::ScanInfo scan_;
-  double offset_;
+  double offset_, scale_;
   ValueT background_;
   std::optional<double> airBelow_;
 };
 
 template <typename SrcT, typename GridT>
-Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
+Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, double offset,
+                   double scale) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
   io::validateScanInfo(source.path(), scan);
-  const double offset = offsetFor(scan.type);
-  const ValueT background = static_cast<ValueT>(defaultBackground(scan.type) + offset);
+  ValueT background{};
+  if constexpr (std::is_integral_v<ValueT>)
+    background = static_cast<ValueT>(std::clamp(std::round(defaultBackground(scan.type) / scale + offset), 0.0,
+                                                static_cast<double>(std::numeric_limits<ValueT>::max())));
+  else background = static_cast<ValueT>(defaultBackground(scan.type));
 
   auto grid = GridT::create(background);
   grid->setName("density");
@@ -188,7 +195,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   // Two slab buffers: the next slab is read while this one is built.
   std::vector<SrcT> buffers[2] = {std::vector<SrcT>(slabVoxels), std::vector<SrcT>(slabVoxels)};
   std::vector<BlockResult<LeafT>> blocks(static_cast<std::size_t>(nbx * nby));
-  SlabBuilder<SrcT, GridT> builder(scan, offset, background, options.airBelow);
+  SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow);
 
   XXH3_state_t* hash = XXH3_createState();
   XXH3_64bits_reset(hash);
@@ -196,6 +203,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   const int typeCode = static_cast<int>(scan.type);
   XXH3_64bits_update(hash, &typeCode, sizeof(typeCode));
   if (options.airBelow) XXH3_64bits_update(hash, &*options.airBelow, sizeof(double));
+  if (options.quantize) XXH3_64bits_update(hash, "quantized", 9);
 
   auto readSlab = [&](std::int64_t bz, std::vector<SrcT>& buf) {
     const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
@@ -204,6 +212,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
 
   double minValue = std::numeric_limits<double>::infinity(), maxValue = -minValue;
   std::int64_t nonFinite = 0, firstNonFinite = -1;
+  double maxError = 0.0;
   auto acc = grid->getAccessor();
   if (progress) progress->start("Reading scan");
   readSlab(0, buffers[0]);
@@ -226,6 +235,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
       if (block.nonFinite && (firstNonFinite < 0 || block.firstNonFinite < firstNonFinite))
         firstNonFinite = block.firstNonFinite;
       nonFinite += block.nonFinite;
+      maxError = std::max(maxError, block.maxError);
       if (block.kind == BlockResult<LeafT>::Leaf) acc.addLeaf(block.leaf.release());
       else if (block.kind == BlockResult<LeafT>::Tile) {
         const std::size_t b = static_cast<std::size_t>(&block - blocks.data());
@@ -255,14 +265,49 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   impl->grid = grid;
   VolumeInfo& info = impl->info;
   info.scan = scan;
-  info.storage = storageFor(scan.type);
+  info.storage = std::is_same_v<GridT, UInt8Grid> ? StorageType::UInt8
+                 : std::is_same_v<GridT, UInt16Grid> ? StorageType::UInt16
+                                                      : StorageType::Float;
   info.offset = offset;
+  info.scale = scale;
+  if (options.quantize && scan.type == io::VoxelType::Float32) info.quantizationError = maxError;
   info.minValue = minValue;
   info.maxValue = maxValue;
   info.airBelow = options.airBelow;
   info.contentHash = contentHash;
   info.sourcePath = source.path();
   return Volume(impl);
+}
+
+// The first pass of quantization: the value range of a float scan, refusing NaN and Inf.
+std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progress) {
+  const io::ScanInfo& scan = source.info();
+  io::validateScanInfo(source.path(), scan);
+  std::vector<float> slice(static_cast<std::size_t>(scan.sliceVoxels()));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::int64_t bad = 0, first = -1;
+  if (progress) progress->start("Value range");
+  for (std::int64_t z = 0; z < scan.dims[2]; ++z) {
+    source.readSlices(z, 1, slice.data());
+    for (std::size_t i = 0; i < slice.size(); ++i) {
+      const double v = slice[i];
+      if (!std::isfinite(v)) {
+        if (bad++ == 0) first = z * scan.sliceVoxels() + static_cast<std::int64_t>(i);
+        continue;
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (progress && progress->wasInterrupted(io::percentOf(z + 1, scan.dims[2]))) throw io::Cancelled();
+  }
+  if (progress) progress->end();
+  if (bad > 0) {
+    const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
+    throw io::InputError(source.path(), std::to_string(bad) + " voxels are NaN or Inf; the first is at (" +
+                                            std::to_string(first % nx) + ", " + std::to_string((first / nx) % ny) +
+                                            ", " + std::to_string(first / (nx * ny)) + ")");
+  }
+  return {lo, hi};
 }
 
 }  // namespace
@@ -272,10 +317,16 @@ double defaultBackground(io::VoxelType) { return 0.0; }
 Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
   initializeGrids();
   switch (source.info().type) {
-    case io::VoxelType::UInt8: return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress);
-    case io::VoxelType::Int16: return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress);
-    case io::VoxelType::UInt16: return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress);
-    case io::VoxelType::Float32: return ingestTyped<float, FloatGrid>(source, options, progress);
+    case io::VoxelType::UInt8: return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0);
+    case io::VoxelType::Int16: return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0);
+    case io::VoxelType::UInt16: return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0);
+    case io::VoxelType::Float32:
+      if (options.quantize) {
+        const auto range = floatRange(source, progress);
+        const double scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
+        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale);
+      }
+      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0);
   }
   throw io::InputError(source.path(), "unsupported voxel type");
 }

@@ -12,6 +12,9 @@ namespace ctvdb::sparse {
 struct IngestOptions {
   // Values below this (as read) are clamped to the background. Lossy; info() records it.
   std::optional<double> airBelow;
+  // Float scans only: store as uint16, (v - vmin) / step rounded, step = (vmax - vmin) / 65535.
+  // Lossy; the largest error is recorded and reported. Reads the scan twice (min/max first).
+  bool quantize = false;
 };
 
 // Throws io::InputError for bad data (truncation, NaN or Inf in float scans) and io::Cancelled.

@@ -18,7 +18,7 @@ LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* p
   using W = GatherType<typename TreeT::ValueType>;
   const BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
   const GradientScale scale(volume.scan().spacing);
-  const double offset = volume.info().offset;
+  const VolumeInfo& info = volume.info();
 
   LeafStats stats;
   stats.blocks = table.blocks();
@@ -46,10 +46,10 @@ LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* p
             g = std::max(g, gm);
           });
       const std::int64_t k = table.index(b[0], b[1], b[2]);
-      stats.minValue[k] = static_cast<float>(lo - offset);
-      stats.maxValue[k] = static_cast<float>(hi - offset);
-      stats.maxGradient[k] = static_cast<float>(g);
-      blockGradientMax[k] = g;
+      stats.minValue[k] = static_cast<float>(info.toValue(lo));
+      stats.maxValue[k] = static_cast<float>(info.toValue(hi));
+      stats.maxGradient[k] = static_cast<float>(g * info.scale);
+      blockGradientMax[k] = g * info.scale;
     }
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;

@@ -40,14 +40,16 @@ std::int64_t LhVolume::limitedTraces() const { return impl_->limited; }
 
 double LhVolume::first(std::int64_t i, std::int64_t j, std::int64_t k) const {
   const openvdb::Coord c(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
-  return visitLhGrids(*this, [&](const auto& f, const auto&) { return static_cast<double>(f.tree().getValue(c)); }) -
-         impl_->offset;
+  return visitLhGrids(*this, [&](const auto& f, const auto&) { return static_cast<double>(f.tree().getValue(c)); }) *
+             impl_->scale -
+         impl_->offset * impl_->scale;
 }
 
 double LhVolume::second(std::int64_t i, std::int64_t j, std::int64_t k) const {
   const openvdb::Coord c(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
-  return visitLhGrids(*this, [&](const auto&, const auto& s) { return static_cast<double>(s.tree().getValue(c)); }) -
-         impl_->offset;
+  return visitLhGrids(*this, [&](const auto&, const auto& s) { return static_cast<double>(s.tree().getValue(c)); }) *
+             impl_->scale -
+         impl_->offset * impl_->scale;
 }
 
 double deriveHomogeneityThreshold(const Volume& /*volume*/, const Histograms& h) {
@@ -164,8 +166,10 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   const BlockTable<TreeT> table(grid.tree(), dims);
   const GradientScale scale(volume.scan().spacing);
   const VolumeInfo& info = volume.info();
-  const DensityBins<ValueT> bins(info.offset, info.minValue, info.maxValue);
-  const Tracer<TreeT> tracer(table, scale, volume.scan().spacing, threshold, o);
+  const DensityBins<ValueT> bins(info);
+  // Gradients here are in stored units; the threshold is in values as read.
+  const double storedThreshold = threshold / info.scale;
+  const Tracer<TreeT> tracer(table, scale, volume.scan().spacing, storedThreshold, o);
 
   // The outputs start as deep copies of the density tree: tiles and flat blocks hold (c, c).
   auto firstTree = std::make_shared<TreeT>(grid.tree());
@@ -221,7 +225,7 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
             const double mag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
             const int idx = ((x - 1) << 6) | ((y - 1) << 3) | (z - 1);
             const ValueT v = static_cast<ValueT>(c[z]);
-            if (mag < threshold || mag == 0.0) {
+            if (mag < storedThreshold || mag == 0.0) {
               bufF[idx] = bufS[idx] = v;
               const int bin = bins(v);
               hist[static_cast<std::size_t>(bin) * 256 + bin]++;
@@ -300,6 +304,7 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   impl->second = makeGrid(secondTree, "lh_second");
   impl->storage = info.storage;
   impl->offset = info.offset;
+  impl->scale = info.scale;
   impl->dims = dims;
   impl->histogram.assign(65536, 0);
   // Integer sums: the merge order cannot change the result.
@@ -414,7 +419,7 @@ void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& pat
   initializeGrids();
   const auto& impl = lh.impl();
   const std::vector<openvdb::FloatGrid::Ptr> floats = visitLhGrids(lh, [&](const auto& f, const auto& s) {
-    return std::vector<openvdb::FloatGrid::Ptr>{floatGridAsRead(f, impl.offset), floatGridAsRead(s, impl.offset)};
+    return std::vector<openvdb::FloatGrid::Ptr>{floatGridAsRead(f, impl.offset, impl.scale), floatGridAsRead(s, impl.offset, impl.scale)};
   });
   openvdb::GridCPtrVec grids;
   const auto& scan = volume.scan();

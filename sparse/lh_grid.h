@@ -13,7 +13,8 @@ namespace ctvdb::sparse {
 struct LhVolume::Impl {
   openvdb::GridBase::Ptr first, second;  // UInt8Grid, UInt16Grid or FloatGrid, like the density
   StorageType storage = StorageType::UInt16;
-  double offset = 0.0;  // stored = as read + offset
+  double offset = 0.0;  // as read = (stored - offset) * scale
+  double scale = 1.0;
   std::array<std::int64_t, 3> dims{0, 0, 0};
   std::vector<std::uint64_t> histogram;
   double threshold = 0.0, stepSize = 0.0;

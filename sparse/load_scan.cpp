@@ -10,7 +10,8 @@ namespace ctvdb::sparse {
 Volume loadScan(const std::string& path, const LoadOptions& options, io::Interrupter* progress) {
   const io::ScanFormat format = io::detectScanFormat(path);
   if (format == io::ScanFormat::Vdb) {
-    if (options.ingest.airBelow) throw io::InputError(path, "--air applies when a scan is read, not to a .vdb file");
+    if (options.ingest.airBelow || options.ingest.quantize)
+      throw io::InputError(path, "--air and --quantize apply when a scan is read, not to a .vdb file");
     return readVolumeVdb(path);
   }
   io::SliceSourcePtr source = io::openScan(path, options.raw);

@@ -124,13 +124,13 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
              const std::vector<std::uint8_t>& outsideKind, std::vector<Pore>& pores, std::vector<PartialVolume>& pvs) {
   const auto& scan = volume.scan();
   const auto& dims = scan.dims;
-  const double offset = volume.info().offset;
+  const VolumeInfo& info = volume.info();
   const double faceArea[3] = {scan.spacing[1] * scan.spacing[2], scan.spacing[0] * scan.spacing[2],
                               scan.spacing[0] * scan.spacing[1]};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pores.size(), 1), [&](const auto& r) {
     auto acc = grid.getConstAccessor();
     auto value = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-      return static_cast<double>(acc.getValue(openvdb::Coord(int(x), int(y), int(z)))) - offset;
+      return info.toValue(static_cast<double>(acc.getValue(openvdb::Coord(int(x), int(y), int(z)))));
     };
     for (std::size_t p = r.begin(); p != r.end(); ++p) {
       Pore& pore = pores[p];

@@ -19,6 +19,9 @@ void addMetadata(openvdb::GridBase& grid, const VolumeInfo& info, bool asFloat) 
   grid.insertMeta("ctvdb_source_type", openvdb::StringMetadata(io::toString(s.type)));
   grid.insertMeta("ctvdb_dims", openvdb::Vec3IMetadata(openvdb::Vec3i(int(s.dims[0]), int(s.dims[1]), int(s.dims[2]))));
   grid.insertMeta("ctvdb_offset", openvdb::DoubleMetadata(asFloat ? 0.0 : info.offset));
+  grid.insertMeta("ctvdb_scale", openvdb::DoubleMetadata(asFloat ? 1.0 : info.scale));
+  if (info.quantizationError)
+    grid.insertMeta("ctvdb_quantization_error", openvdb::DoubleMetadata(*info.quantizationError));
   grid.insertMeta("ctvdb_min", openvdb::DoubleMetadata(info.minValue));
   grid.insertMeta("ctvdb_max", openvdb::DoubleMetadata(info.maxValue));
   grid.insertMeta("ctvdb_content_hash", openvdb::StringMetadata(std::to_string(info.contentHash)));
@@ -43,7 +46,7 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat)
   initializeGrids();
   openvdb::GridBase::Ptr grid;
   if (asFloat) {
-    grid = visitGrid(volume, [&](const auto& g) -> openvdb::GridBase::Ptr { return floatGridAsRead(g, volume.info().offset); });
+    grid = visitGrid(volume, [&](const auto& g) -> openvdb::GridBase::Ptr { return floatGridAsRead(g, volume.info().offset, volume.info().scale); });
   } else {
     grid = volume.impl().grid->copyGrid();  // shallow: shares the tree
   }
@@ -104,6 +107,9 @@ Volume readVolumeVdb(const std::string& path) {
   if (dims[0] > 0) {
     info.scan.dims = {dims[0], dims[1], dims[2]};
     info.offset = metaOr<double>(*grid, "ctvdb_offset", 0.0);
+    info.scale = metaOr<double>(*grid, "ctvdb_scale", 1.0);
+    const double qerr = metaOr<double>(*grid, "ctvdb_quantization_error", std::nan(""));
+    if (!std::isnan(qerr) && info.storage != StorageType::Float) info.quantizationError = qerr;
     info.minValue = metaOr<double>(*grid, "ctvdb_min", 0.0);
     info.maxValue = metaOr<double>(*grid, "ctvdb_max", 0.0);
     const auto type = io::parseVoxelType(metaOr<std::string>(*grid, "ctvdb_source_type", "float32"));

@@ -59,12 +59,12 @@ std::int64_t Volume::memoryBytes() const {
 std::int64_t Volume::denseBytes() const { return scan().totalBytes(); }
 
 double Volume::background() const {
-  return visitGrid(*this, [this](const auto& g) { return static_cast<double>(g.background()) - info().offset; });
+  return visitGrid(*this, [this](const auto& g) { return info().toValue(static_cast<double>(g.background())); });
 }
 
 double Volume::value(std::int64_t i, std::int64_t j, std::int64_t k) const {
   const openvdb::Coord ijk(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
-  return visitGrid(*this, [&](const auto& g) { return static_cast<double>(g.tree().getValue(ijk)) - info().offset; });
+  return visitGrid(*this, [&](const auto& g) { return info().toValue(static_cast<double>(g.tree().getValue(ijk))); });
 }
 
 }  // namespace ctvdb::sparse

@@ -20,13 +20,18 @@ const char* toString(StorageType type);
 struct VolumeInfo {
   io::ScanInfo scan;          // dims, type as read, spacing, origin
   StorageType storage = StorageType::UInt16;
-  double offset = 0.0;        // stored value = value as read + offset (32768 for int16)
+  double offset = 0.0;        // value as read = (stored - offset) * scale (offset 32768 for int16)
+  double scale = 1.0;         // 1 except for quantized float scans: the quantization step
   double minValue = 0.0;      // range of the values as read (before any offset)
   double maxValue = 0.0;
   std::optional<double> airBelow;  // values below this were clamped to the background (lossy)
+  std::optional<double> quantizationError;  // float quantized to uint16: the largest error (lossy)
   std::uint64_t contentHash = 0;   // of the decoded voxels, the scan's geometry and the options
   std::string sourcePath;
   std::string sourceFormat;
+
+  double toValue(double stored) const { return (stored - offset) * scale; }
+  double toStored(double value) const { return value / scale + offset; }
 };
 
 class Volume {
@@ -40,7 +45,7 @@ class Volume {
 
   const VolumeInfo& info() const;
   const io::ScanInfo& scan() const { return info().scan; }
-  bool lossy() const { return info().airBelow.has_value(); }
+  bool lossy() const { return info().airBelow.has_value() || info().quantizationError.has_value(); }
 
   std::int64_t leafCount() const;     // leaf nodes: 8^3 blocks with varying values
   std::int64_t tileBlockCount() const;  // 8^3 blocks held as constant, non-background tiles

@@ -76,3 +76,28 @@ TEST(InfoCommand, HelpListsTheCommands) {
   for (const char* c : {"info", "convert", "histogram", "phantom", "bench", "--threads"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
 }
+
+TEST(InfoCommand, QuantizeReportsTheErrorAndKeepsTheRange) {
+  TempDir tmp;
+  std::vector<float> v(17 * 9 * 8);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = -2.5f + 0.00731f * static_cast<float>(i * 37 % v.size());
+  const std::string path = tmp.file("f_17x9x8_float32.raw");
+  writeBytes(path, v.data(), v.size() * 4);
+  const auto exact = infoJson(path);
+  EXPECT_EQ(exact["stored_as"], "float");
+  EXPECT_EQ(exact["quantized"], false);
+  const auto q = infoJson(path + " --quantize");
+  EXPECT_EQ(q["stored_as"], "uint16");
+  EXPECT_EQ(q["quantized"], true);
+  EXPECT_EQ(q["lossy"], true);
+  const double step = (exact["max"].get<double>() - exact["min"].get<double>()) / 65535.0;
+  EXPECT_NEAR(q["quantization_step"].get<double>(), step, 1e-12);
+  EXPECT_GT(q["quantization_error"].get<double>(), 0.0);
+  EXPECT_LE(q["quantization_error"].get<double>(), 0.5 * step * 1.0001);
+  EXPECT_NEAR(q["min"].get<double>(), exact["min"].get<double>(), 1e-6);
+  EXPECT_NEAR(q["max"].get<double>(), exact["max"].get<double>(), 1e-6);
+  // The quantized scan converts back to a float .vdb within the error.
+  ASSERT_EQ(runCtvdb("convert " + path + " --quantize --float " + tmp.file("q.vdb")).exitCode, 0);
+  const auto back = infoJson(tmp.file("q.vdb"));
+  EXPECT_NEAR(back["max"].get<double>(), exact["max"].get<double>(), step);
+}

@@ -36,6 +36,11 @@ nlohmann::json infoJson(const sparse::Volume& v) {
   j["dense_bytes"] = v.denseBytes();
   j["lossy"] = v.lossy();
   if (info.airBelow) j["air_below"] = *info.airBelow;
+  j["quantized"] = info.quantizationError.has_value();
+  if (info.quantizationError) {
+    j["quantization_error"] = *info.quantizationError;
+    j["quantization_step"] = info.scale;
+  }
   return j;
 }
 
@@ -62,7 +67,10 @@ void printHuman(const sparse::Volume& v) {
   std::printf("memory       %s in the tree, %s dense (%.2fx)\n", megabytes(v.memoryBytes()).c_str(),
               megabytes(v.denseBytes()).c_str(), v.denseBytes() ? double(v.memoryBytes()) / v.denseBytes() : 0.0);
   if (info.airBelow) std::printf("LOSSY        values below %g were clamped to the background (--air)\n", *info.airBelow);
-  else std::printf("lossless     yes\n");
+  if (info.quantizationError)
+    std::printf("LOSSY        quantized to uint16 in steps of %.6g: largest error %.6g (--quantize)\n", info.scale,
+                *info.quantizationError);
+  if (!v.lossy()) std::printf("lossless     yes\n");
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ void addScanOptions(CLI::App& command, ScanArgs& args) {
   raw->add_option("--header-bytes", args.headerBytes, "Bytes to skip before the voxels")->check(CLI::NonNegativeNumber);
   command.add_option("--air", args.air, "Clamp values below this to the background (lossy; info says so)");
   command.add_flag("--no-cache", args.noCache, "Neither read nor write the analysis cache");
+  command.add_flag("--quantize", args.quantize, "Float scans: store as uint16 (lossy; the largest error is reported)");
 }
 
 sparse::LoadOptions loadOptions(const ScanArgs& args) {
@@ -31,6 +32,7 @@ sparse::LoadOptions loadOptions(const ScanArgs& args) {
   o.raw.endian = args.endian == "big" ? io::Endian::Big : io::Endian::Little;
   o.raw.headerBytes = args.headerBytes;
   o.ingest.airBelow = args.air;
+  o.ingest.quantize = args.quantize;
   return o;
 }
 

@@ -20,6 +20,7 @@ struct ScanArgs {
   std::int64_t headerBytes = 0;
   std::optional<double> air;
   bool noCache = false;
+  bool quantize = false;
 };
 
 void addScanOptions(CLI::App& command, ScanArgs& args);
