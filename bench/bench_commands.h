@@ -9,5 +9,6 @@ void addBenchCommands(CLI::App& app);
 void addLhBench(CLI::App& bench);
 void addPoreAccuracyBench(CLI::App& bench);
 void addPoresBench(CLI::App& bench);
+void addRenderBench(CLI::App& bench);
 
 }  // namespace ctvdb::bench

@@ -10,5 +10,6 @@ void addHistogramCommand(CLI::App& app);
 void addPhantomCommand(CLI::App& app);
 void addLhCommand(CLI::App& app);
 void addPoresCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
 
 }  // namespace ctvdb::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   ctvdb::cli::addPhantomCommand(app);
   ctvdb::cli::addLhCommand(app);
   ctvdb::cli::addPoresCommand(app);
+  ctvdb::cli::addRenderCommand(app);
   ctvdb::bench::addBenchCommands(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,197 @@
+// ctvdb bench render SCAN: median milliseconds a frame of the GL raycaster for every mode, with
+// empty-space skipping on and off, timed in the process after warm-up frames (glFinish per
+// frame). Where /usr/bin/python3 has VTK, bench/vtk_render_bench.py times VTK's GPU and fixed-
+// point raycast mappers on the same scan, camera and transfer function, for the ratios.
+#include <nlohmann/json.hpp>
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/glcorearb.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "bench/bench_commands.h"
+#include "gpu/egl_context.h"
+#include "gpu/frame_geometry.h"
+#include "gpu/gl_raycaster.h"
+#include "io/atomic_file.h"
+#include "ui/cli/render_options.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct RenderBenchArgs {
+  int frames = 5;
+  int warmup = 2;
+  bool json = false;
+  bool noVtk = false;
+};
+
+double medianFrameMs(gpu::GlRaycaster& gl, const gpu::RenderParams& p, const RenderBenchArgs& a) {
+  for (int i = 0; i < a.warmup; ++i) gl.draw(p);
+  glFinish();
+  std::vector<double> ms;
+  for (int i = 0; i < a.frames; ++i) {
+    const auto t0 = Clock::now();
+    gl.draw(p);
+    glFinish();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+bool vtkAvailable() { return std::system("/usr/bin/python3 -c 'import vtk' >/dev/null 2>&1") == 0; }
+
+std::string vtkScript() {
+  for (const std::string dir : {std::string(CTVDB_SHADER_DIR) + "/../bench"})
+    if (std::ifstream(dir + "/vtk_render_bench.py").good()) return dir + "/vtk_render_bench.py";
+  return {};
+}
+
+// Writes the scan's voxels (X fastest) for VTK, and the frame's description beside them.
+nlohmann::json vtkRun(const sparse::Volume& v, const io::TransferFunction1D& tf, const gpu::RenderParams& p,
+                      const RenderBenchArgs& a, const std::string& script) {
+  char dirTemplate[] = "/tmp/ctvdb_vtk_XXXXXX";
+  if (!mkdtemp(dirTemplate)) return {{"error", "no temp folder"}};
+  const std::string dir = dirTemplate;
+  const auto& s = v.scan();
+  const auto& info = v.info();
+  // uint8 scans as they are; others as float32 values as read (no offset or scale to carry).
+  const bool bytes = info.storage == sparse::StorageType::UInt8;
+  {
+    std::ofstream raw(dir + "/scan.raw", std::ios::binary);
+    for (std::int64_t z = 0; z < s.dims[2]; ++z)
+      for (std::int64_t y = 0; y < s.dims[1]; ++y)
+        for (std::int64_t x = 0; x < s.dims[0]; ++x) {
+          const double value = v.value(x, y, z);
+          if (bytes) {
+            const auto b = static_cast<std::uint8_t>(value);
+            raw.write(reinterpret_cast<const char*>(&b), 1);
+          } else {
+            const auto f = static_cast<float>(value);
+            raw.write(reinterpret_cast<const char*>(&f), 4);
+          }
+        }
+  }
+  const gpu::FrameGeometry g = gpu::frameGeometry(s, p);
+  nlohmann::json j;
+  j["raw"] = dir + "/scan.raw";
+  j["type"] = bytes ? "uint8" : "float32";
+  j["dims"] = s.dims;
+  j["spacing"] = s.spacing;
+  j["origin"] = s.origin;
+  j["size"] = {p.width, p.height};
+  j["eye"] = g.eye;
+  j["focal"] = {0.5 * (g.boxMin[0] + g.boxMax[0]), 0.5 * (g.boxMin[1] + g.boxMax[1]), 0.5 * (g.boxMin[2] + g.boxMax[2])};
+  j["up"] = g.up;
+  j["view_angle"] = p.camera.fovYDeg;
+  j["sample_distance"] = p.stepVoxels * std::min({s.spacing[0], s.spacing[1], s.spacing[2]});
+  j["frames"] = a.frames;
+  j["warmup"] = a.warmup;
+  const double vmin = info.minValue, vmax = info.maxValue;
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& e : tf.lookupTable(vmin, vmax, 256)) table.push_back({e[0], e[1], e[2], e[3]});
+  j["tf_table"] = table;
+  j["tf_range"] = {vmin, vmax};
+  j["light"] = {p.light.ka, p.light.kd, p.light.ks, p.light.shininess};
+  io::writeFileAtomically(dir + "/frame.json", j.dump());
+  const std::string out = dir + "/result.json";
+  const std::string cmd = "xvfb-run -a /usr/bin/python3 " + script + " " + dir + "/frame.json " + out + " >" + dir +
+                          "/vtk.log 2>&1";
+  const int rc = std::system(cmd.c_str());
+  nlohmann::json result;
+  std::ifstream in(out);
+  if (rc == 0 && in) in >> result;
+  else result = {{"error", "vtk run failed, see " + dir + "/vtk.log"}};
+  if (rc == 0) std::system(("rm -rf " + dir).c_str());
+  return result;
+}
+
+void benchRender(const cli::ScanArgs& scan, const cli::RenderArgs& render, const RenderBenchArgs& a) {
+  const sparse::Volume v = cli::loadVolume(scan);
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(v, cli::scanCache(scan));
+  const io::TransferFunction1D tf = cli::renderTransferFunction(render);
+  gpu::RenderParams base = cli::renderParams(render, analysis);
+  gpu::EglContext context;
+  gpu::GlRaycaster gl(v, analysis.stats);
+  gl.setTransferFunction(tf);
+  nlohmann::json j;
+  j["scan"] = scan.path;
+  j["gl"] = context.description();
+  j["size"] = {base.width, base.height};
+  j["step_voxels"] = base.stepVoxels;
+  j["frames"] = a.frames;
+  for (gpu::RenderMode m :
+       {gpu::RenderMode::Iso, gpu::RenderMode::Dvr, gpu::RenderMode::DvrShaded, gpu::RenderMode::GmModulated}) {
+    gpu::RenderParams p = base;
+    p.mode = m;
+    p.skipping = true;
+    const double on = medianFrameMs(gl, p, a);
+    const auto atlas = gl.atlas().stats();
+    p.skipping = false;
+    const double off = medianFrameMs(gl, p, a);
+    nlohmann::json r;
+    r["ms_skipping"] = on;
+    r["ms_no_skipping"] = off;
+    r["speedup_skipping"] = off / on;
+    r["active_leaves"] = atlas.activeLeaves;
+    r["resident_bricks"] = atlas.residentBricks;
+    r["atlas_bytes"] = atlas.atlasBytes;
+    r["atlas_overhead"] = atlas.overhead();
+    j[gpu::toString(m)] = r;
+  }
+  const std::string script = vtkScript();
+  if (!a.noVtk && !script.empty() && vtkAvailable()) {
+    nlohmann::json vtk = vtkRun(v, tf, base, a, script);
+    for (const char* mode : {"dvr", "dvr-shaded"}) {
+      if (!vtk.contains(mode)) continue;
+      const double ours = j[mode]["ms_skipping"].get<double>();
+      for (const char* mapper : {"gpu_ms", "fixed_point_ms"})
+        if (vtk[mode].contains(mapper))
+          vtk[mode][std::string("ratio_vtk_") + mapper + "_over_ours"] = vtk[mode][mapper].get<double>() / ours;
+    }
+    j["vtk"] = vtk;
+  } else {
+    j["vtk"] = "not run (no VTK in /usr/bin/python3, or --no-vtk)";
+  }
+  if (a.json) {
+    std::cout << j.dump(2) << std::endl;
+    return;
+  }
+  std::printf("%s, %dx%d, step %g, %s\n", scan.path.c_str(), base.width, base.height, base.stepVoxels,
+              j["gl"].get<std::string>().c_str());
+  std::printf("%-14s %12s %12s %9s\n", "mode", "ms skipping", "ms no skip", "speedup");
+  for (const char* mode : {"iso", "dvr", "dvr-shaded", "gm-modulated"})
+    std::printf("%-14s %12.1f %12.1f %8.2fx\n", mode, j[mode]["ms_skipping"].get<double>(),
+                j[mode]["ms_no_skipping"].get<double>(), j[mode]["speedup_skipping"].get<double>());
+  std::printf("vtk: %s\n", j["vtk"].dump().c_str());
+}
+
+}  // namespace
+
+void addRenderBench(CLI::App& bench) {
+  auto scan = std::make_shared<cli::ScanArgs>();
+  auto render = std::make_shared<cli::RenderArgs>();
+  auto a = std::make_shared<RenderBenchArgs>();
+  auto* cmd = bench.add_subcommand("render", "GL raycaster frame times per mode, skipping on and off (and VTK's mappers)");
+  cli::addScanOptions(*cmd, *scan);
+  cli::addRenderOptions(*cmd, *render);
+  cmd->add_option("--frames", a->frames, "Timed frames per mode (default 5), after 2 warm-up frames")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", a->json, "Print one JSON object keyed by mode");
+  cmd->add_flag("--no-vtk", a->noVtk, "Skip the VTK comparison");
+  cmd->callback([scan, render, a] { benchRender(*scan, *render, *a); });
+}
+
+}  // namespace ctvdb::bench

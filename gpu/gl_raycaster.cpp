@@ -1,0 +1,208 @@
+#include "gpu/gl_raycaster.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/glcorearb.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "gpu/block_culling.h"
+#include "gpu/frame_geometry.h"
+#include "gpu/raycast_program.h"
+
+namespace ctvdb::gpu {
+namespace {
+
+double normalizedDensity(double v, double vmin, double vmax) {
+  return vmax > vmin ? (v - vmin) / (vmax - vmin) : 0.0;
+}
+
+// The table's colour at normalized density t, linear between entry centres (as GL_LINEAR).
+std::array<float, 3> tableColour(const std::vector<std::array<float, 4>>& table, double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * (table.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(x), table.size() - 2);
+  const double f = x - i;
+  std::array<float, 3> c{};
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<float>((1 - f) * table[i][k] + f * table[i + 1][k]);
+  return c;
+}
+
+
+}  // namespace
+
+std::string composedShaderSource(const RenderParams& params) { return composeShader(raycastFragmentRecipe(params)); }
+
+GlRaycaster::GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& stats, int brickVoxels)
+    : volume_(volume), stats_(stats), atlas_(std::make_unique<BrickAtlas>(volume, brickVoxels)) {
+  glCreateVertexArrays(1, &vao_);
+  glCreateTextures(GL_TEXTURE_1D, 1, &tfTexture_);
+  glTextureStorage1D(tfTexture_, 1, GL_RGBA32F, 256);
+  glTextureParameteri(tfTexture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(tfTexture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tfTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  table_.assign(256, {0, 0, 0, 0});
+  glTextureSubImage1D(tfTexture_, 0, 0, 256, GL_RGBA, GL_FLOAT, table_.data());
+}
+
+GlRaycaster::~GlRaycaster() {
+  glDeleteFramebuffers(1, &fbo_);
+  const GLuint textures[2] = {colour_, tfTexture_};
+  glDeleteTextures(2, textures);
+  glDeleteVertexArrays(1, &vao_);
+}
+
+void GlRaycaster::setTransferFunction(const io::TransferFunction1D& tf) {
+  tf_ = tf;
+  table_ = tf.lookupTable(volume_.info().minValue, volume_.info().maxValue, 256);
+  glTextureSubImage1D(tfTexture_, 0, 0, 256, GL_RGBA, GL_FLOAT, table_.data());
+  ++tfVersion_;
+}
+
+void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
+  const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
+  const bool iso = params.mode == RenderMode::Iso;
+  char isoKey[64];
+  std::snprintf(isoKey, sizeof(isoKey), "iso:%.17g", params.isoValue);
+  const std::string key = iso ? std::string(isoKey) : "tf:" + std::to_string(tfVersion_);
+  if (key == activeKey_) return;
+  if (iso) {
+    atlas_->update(activeBlocksIso(stats_, params.isoValue));
+  } else {
+    std::vector<float> alpha(table_.size());
+    for (std::size_t i = 0; i < table_.size(); ++i) alpha[i] = table_[i][3];
+    atlas_->update(activeBlocks(stats_, OpacitySat1D(alpha), vmin, vmax));
+  }
+  activeKey_ = key;
+}
+
+void GlRaycaster::resizeTarget(int width, int height) {
+  if (width == targetWidth_ && height == targetHeight_ && fbo_) return;
+  if (fbo_) glDeleteFramebuffers(1, &fbo_);
+  if (colour_) glDeleteTextures(1, &colour_);
+  glCreateTextures(GL_TEXTURE_2D, 1, &colour_);
+  glTextureStorage2D(colour_, 1, GL_RGBA8, width, height);
+  glCreateFramebuffers(1, &fbo_);
+  glNamedFramebufferTexture(fbo_, GL_COLOR_ATTACHMENT0, colour_, 0);
+  if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("the raycaster's framebuffer is incomplete");
+  targetWidth_ = width;
+  targetHeight_ = height;
+}
+
+void GlRaycaster::draw(const RenderParams& params) {
+  updateActiveLeaves(params);
+  const FrameGeometry g = frameGeometry(volume_.scan(), params);
+  resizeTarget(g.width, g.height);
+  const GLuint program = programs_.program(raycastVertexRecipe(), raycastFragmentRecipe(params));
+  glUseProgram(program);
+  auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
+  auto vec3 = [&](const char* name, const std::array<double, 3>& v) {
+    glUniform3f(loc(name), float(v[0]), float(v[1]), float(v[2]));
+  };
+  const auto& scan = volume_.scan();
+  const auto& info = volume_.info();
+  vec3("uEye", g.eye);
+  vec3("uForward", g.forward);
+  vec3("uRight", g.right);
+  vec3("uUp", g.up);
+  glUniform1f(loc("uTanHalfFovY"), float(g.tanHalfFovY));
+  glUniform1f(loc("uAspect"), float(g.aspect));
+  glUniform2i(loc("uViewport"), g.width, g.height);
+  // The ray box: the volume's, or its intersection with the clip box (index space, voxel
+  // centres inclusive, so +- half a voxel like the volume's box).
+  Vec3 lo = g.boxMin, hi = g.boxMax;
+  int clipFaces = 0;
+  bool empty = false;
+  if (params.clip.enabled) {
+    for (int a = 0; a < 3; ++a) {
+      const double c0 = std::min(params.clip.min[a], params.clip.max[a]);
+      const double c1 = std::max(params.clip.min[a], params.clip.max[a]);
+      const double clo = scan.origin[a] + (c0 - 0.5) * scan.spacing[a];
+      const double chi = scan.origin[a] + (c1 + 0.5) * scan.spacing[a];
+      if (clo > lo[a]) {
+        lo[a] = clo;
+        clipFaces |= 1 << (2 * a);
+      }
+      if (chi < hi[a]) {
+        hi[a] = chi;
+        clipFaces |= 1 << (2 * a + 1);
+      }
+      if (!(lo[a] <= hi[a])) empty = true;
+    }
+  }
+  if (empty) {  // nothing left: a box behind the camera, which every ray misses
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = g.eye[a] - 1e6 * g.forward[a];
+  }
+  vec3("uBoxMin", lo);
+  vec3("uBoxMax", hi);
+  vec3("uOrigin", scan.origin);
+  vec3("uSpacing", scan.spacing);
+  const double minSpacing = std::min({scan.spacing[0], scan.spacing[1], scan.spacing[2]});
+  const double step = params.stepVoxels * minSpacing;
+  glUniform1f(loc("uStep"), float(step));
+  glUniform1f(loc("uStepVoxels"), float(params.stepVoxels));
+  glUniform1f(loc("uEarlyTermination"), float(params.earlyTermination));
+  glUniform4f(loc("uBackground"), params.background[0], params.background[1], params.background[2],
+              params.background[3]);
+  glUniform1f(loc("uGradientMaxInv"), stats_.gradientMax > 0 ? float(1.0 / stats_.gradientMax) : 0.0f);
+  const auto atlasSize = atlas_->atlasSize();
+  glUniform3f(loc("uAtlasSize"), float(atlasSize[0]), float(atlasSize[1]), float(atlasSize[2]));
+  glUniform3f(loc("uDims"), float(scan.dims[0]), float(scan.dims[1]), float(scan.dims[2]));
+  glUniform1f(loc("uBrickVoxels"), float(atlas_->brickVoxels()));
+  glUniform1f(loc("uSlotStride"), float(atlas_->slotStride()));
+  // Texel value -> stored value -> value as read -> normalized density.
+  const double texelScale = atlas_->texelScale();
+  const double scale = info.scale;  // value as read = (stored - offset) * scale
+  const double vmin = info.minValue, vmax = info.maxValue;
+  const double range = vmax > vmin ? vmax - vmin : 0.0;
+  glUniform1f(loc("uDensityScale"), range > 0 ? float(texelScale * scale / range) : 0.0f);
+  glUniform1f(loc("uDensityBias"), range > 0 ? float((-info.offset * scale - vmin) / range) : 0.0f);
+  glUniform3f(loc("uGradientScale"), float(texelScale * scale / (2 * scan.spacing[0])),
+              float(texelScale * scale / (2 * scan.spacing[1])), float(texelScale * scale / (2 * scan.spacing[2])));
+  glUniform4f(loc("uLight"), float(params.light.ka), float(params.light.kd), float(params.light.ks),
+              float(params.light.shininess));
+  glUniform1i(loc("uClipFaces"), clipFaces);
+  glUniform1f(loc("uClipLayer"), float(std::max(params.clip.layer, step)));
+  glUniform1ui(loc("uJitterSeed"), params.jitterSeed);
+  glUniform1f(loc("uIsoTexel"), float((params.isoValue / scale + info.offset) / texelScale));
+  const std::array<float, 3> isoColour =
+      tf_ && !tf_->points.empty() ? tableColour(table_, normalizedDensity(params.isoValue, vmin, vmax)) : std::array<float, 3>{1, 1, 1};
+  glUniform3f(loc("uIsoColour"), isoColour[0], isoColour[1], isoColour[2]);
+
+  glBindTextureUnit(0, atlas_->atlasTexture());
+  glBindTextureUnit(1, atlas_->pageTableTexture());
+  glBindTextureUnit(2, tfTexture_);
+  glBindTextureUnit(3, atlas_->occupancyTexture());
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glViewport(0, 0, g.width, g.height);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+Image GlRaycaster::render(const RenderParams& params) {
+  draw(params);
+  Image image;
+  image.width = targetWidth_;
+  image.height = targetHeight_;
+  const std::size_t row = static_cast<std::size_t>(image.width) * 4;
+  std::vector<std::uint8_t> bottomUp(row * image.height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(colour_, 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottomUp.size()), bottomUp.data());
+  if (const GLenum error = glGetError(); error != GL_NO_ERROR) {
+    char message[64];
+    std::snprintf(message, sizeof(message), "GL error 0x%04x while rendering", error);
+    throw std::runtime_error(message);
+  }
+  image.rgba.resize(bottomUp.size());
+  for (int y = 0; y < image.height; ++y)
+    std::copy_n(bottomUp.data() + (image.height - 1 - y) * row, row, image.rgba.data() + y * row);
+  return image;
+}
+
+}  // namespace ctvdb::gpu

@@ -1,0 +1,58 @@
+// The GL raycaster (thesis ch. 3): single-pass raycasting of a sparse::Volume through the brick
+// cache, every mode of gpu/render_params.h, empty-space skipping over invisible leaves and
+// bricks, early ray termination, opacity correction, jitter, illuminated clipping. Renders into
+// its own framebuffer object, so it works with any current GL 4.5 context (EGL or GLFW).
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gpu/brick_atlas.h"
+#include "gpu/program_cache.h"
+#include "gpu/reference_raycaster.h"
+#include "io/transfer_function_1d.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::gpu {
+
+class GlRaycaster {
+ public:
+  // A GL 4.5 context must be current. brickVoxels: the cache's brick side (a multiple of 8).
+  GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& stats, int brickVoxels = 32);
+  ~GlRaycaster();
+  GlRaycaster(const GlRaycaster&) = delete;
+  GlRaycaster& operator=(const GlRaycaster&) = delete;
+
+  // Without a transfer function, iso surfaces are white and the dvr modes see nothing.
+  void setTransferFunction(const io::TransferFunction1D& tf);
+
+  // Draws the frame into the framebuffer object (no read-back).
+  void draw(const RenderParams& params);
+  // Draws and reads back RGBA8, top row first.
+  Image render(const RenderParams& params);
+
+  const BrickAtlas& atlas() const { return *atlas_; }
+  ProgramCache& programs() { return programs_; }
+
+ private:
+  void updateActiveLeaves(const RenderParams& params);
+  void resizeTarget(int width, int height);
+
+  sparse::Volume volume_;
+  sparse::LeafStats stats_;
+  std::unique_ptr<BrickAtlas> atlas_;
+  ProgramCache programs_;
+  std::optional<io::TransferFunction1D> tf_;
+  std::vector<std::array<float, 4>> table_;
+  unsigned tfTexture_ = 0, fbo_ = 0, colour_ = 0, vao_ = 0;
+  int targetWidth_ = 0, targetHeight_ = 0;
+  std::string activeKey_;  // what the atlas's active leaves were computed for
+  int tfVersion_ = 0;
+};
+
+// The fragment shader composed for these parameters (ctvdb render --dump-shader).
+std::string composedShaderSource(const RenderParams& params);
+
+}  // namespace ctvdb::gpu

@@ -1,0 +1,44 @@
+#include "gpu/raycast_program.h"
+
+#include "gpu/brick_atlas.h"
+
+namespace ctvdb::gpu {
+
+ShaderRecipe raycastVertexRecipe() { return {{}, {"fullscreen.vert.glsl"}}; }
+
+ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
+  const RenderMode mode = params.mode;
+  const bool iso = mode == RenderMode::Iso;
+  const bool shading = mode != RenderMode::Dvr;  // gm-modulated is Phong-shaded too
+  const bool gradient = shading;
+  const bool illuminatedClip = params.clip.enabled && params.clip.illuminated && shading;
+  ShaderRecipe r;
+  switch (mode) {
+    case RenderMode::Iso: r.defines.push_back("MODE_ISO"); break;
+    case RenderMode::Dvr: r.defines.push_back("MODE_DVR"); break;
+    case RenderMode::DvrShaded: r.defines.push_back("MODE_DVR_SHADED"); break;
+    case RenderMode::GmModulated: r.defines.push_back("MODE_GM_MODULATED"); break;
+  }
+  r.defines.push_back("APRON " + std::to_string(BrickAtlas::kApron));
+  if (iso) r.defines.push_back("ISO_REFINEMENT " + std::to_string(params.isoRefinement));
+  if (gradient) r.defines.push_back("USE_GRADIENT");
+  if (shading) r.defines.push_back("USE_SHADING");
+  if (params.skipping) r.defines.push_back("USE_SKIPPING");
+  if (params.clip.enabled) r.defines.push_back("USE_CLIP_BOX");
+  if (illuminatedClip) r.defines.push_back("USE_ILLUMINATED_CLIP");
+  if (params.jitter) r.defines.push_back("USE_JITTER");
+
+  r.units = {"ray_geometry.glsl", "volume_atlas.glsl"};
+  if (params.skipping) r.units.push_back("occupancy_skip.glsl");
+  if (!iso) r.units.push_back("classify_1d.glsl");
+  if (gradient) r.units.push_back("gradient.glsl");
+  if (shading) r.units.push_back("shade_phong.glsl");
+  if (illuminatedClip) r.units.push_back("clip_box.glsl");
+  if (params.jitter) r.units.push_back("jitter.glsl");
+  if (iso) r.units.push_back("iso_refine.glsl");
+  if (!iso) r.units.push_back("composite.glsl");
+  r.units.push_back("raycast_main.frag.glsl");
+  return r;
+}
+
+}  // namespace ctvdb::gpu

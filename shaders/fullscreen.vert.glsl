@@ -1,0 +1,5 @@
+// One triangle covering the viewport; the fragment shader casts one ray per pixel centre.
+void main() {
+  const vec2 corners[3] = vec2[3](vec2(-1.0, -1.0), vec2(3.0, -1.0), vec2(-1.0, 3.0));
+  gl_Position = vec4(corners[gl_VertexID], 0.0, 1.0);
+}

@@ -1,0 +1,14 @@
+// Empty-space skipping (thesis §3.3.1): leaves (8^3) the transfer function leaves invisible, and
+// bricks not in the cache, are stepped over to the first sample past their box. The samples
+// skipped would have added nothing, so the image does not change.
+layout(binding = 3) uniform usampler3D uOccupancy;  // one texel a leaf
+
+bool leafOccupied(vec3 p) {
+  ivec3 leaf = ivec3(floor(clamp(p, vec3(0.0), uDims - 1.0))) >> 3;
+  return texelFetch(uOccupancy, leaf, 0).r != 0u;
+}
+
+// The index of the first sample t0 + (k' + j) * step at or past tExit, and past sample k.
+int firstSampleAfter(float tExit, float t0, float stepLength, float j, int k) {
+  return max(k + 1, int(ceil((tExit - t0) / stepLength - j)));
+}

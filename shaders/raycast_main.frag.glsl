@@ -1,0 +1,122 @@
+// Single-pass raycasting (thesis §3.1): one ray per pixel through the (clipped) box, samples at
+// t0 + (k + j) * step while t <= t1. The mode and the features are #defines set by
+// gpu/raycast_program.cpp: MODE_ISO | MODE_DVR | MODE_DVR_SHADED | MODE_GM_MODULATED;
+// USE_GRADIENT, USE_SHADING, USE_SKIPPING, USE_CLIP_BOX, USE_ILLUMINATED_CLIP, USE_JITTER.
+// The details follow gpu/reference_raycaster.cpp's notes.
+uniform vec3 uOrigin, uSpacing;  // world position of voxel (0,0,0)'s centre; world units per voxel
+uniform float uStep;             // world units
+uniform float uEarlyTermination;
+uniform vec4 uBackground;
+uniform float uGradientMaxInv;   // gm-modulated: 1 / the scan's largest gradient magnitude (0: none)
+
+out vec4 fragColour;
+
+// The shading normal at t: the clip face's in the illuminated layer, else from the gradient.
+// inLayer tells the caller that the layer decided it.
+#ifdef USE_SHADING
+bool shadingNormal(Brick b, vec3 p, float t, float t0, int entryAxis, float entrySign, out vec3 n,
+                   out bool inLayer, out float gradientLength) {
+  inLayer = false;
+  gradientLength = 0.0;
+#ifdef USE_ILLUMINATED_CLIP
+  if (clipFaceNormal(entryAxis, entrySign, t, t0, n)) {
+    inLayer = true;
+    return true;
+  }
+#endif
+  vec3 g = gradientAt(b, p);
+  gradientLength = length(g);
+  return normalFromGradient(g, n);
+}
+#endif
+
+void main() {
+  int x = int(gl_FragCoord.x), y = uViewport.y - 1 - int(gl_FragCoord.y);
+  vec3 dir = rayDirection(x, y);
+  vec4 acc = vec4(0.0);
+  float t0, t1, entrySign;
+  int entryAxis;
+  if (intersectBox(uEye, dir, uBoxMin, uBoxMax, t0, t1, entryAxis, entrySign)) {
+    float j = 0.0;
+#ifdef USE_JITTER
+    j = jitterOffset(x, y);
+#endif
+    vec3 p0 = (uEye - uOrigin) / uSpacing;  // the ray in index space: p0 + t * d
+    vec3 d = dir / uSpacing;
+    vec3 invD = 1.0 / mix(d, vec3(1e-30), equal(d, vec3(0.0)));
+#ifdef MODE_ISO
+    int hitK = -1;
+#endif
+    // The brick (and with skipping, the leaf) of the last sample, until the ray leaves its box.
+    Brick b;
+    float brickExit = -1.0;
+#ifdef USE_SKIPPING
+    float leafExit = -1.0;
+#endif
+    for (int k = 0;; ++k) {
+      float t = t0 + (float(k) + j) * uStep;
+      if (!(t <= t1)) break;
+      vec3 p = p0 + t * d;
+      if (t >= brickExit) {
+        b = brickAt(p);
+        brickExit = cellExit(p0, invD, p, uBrickVoxels);
+#ifdef USE_SKIPPING
+        if (!b.resident) {
+          k = firstSampleAfter(brickExit, t0, uStep, j, k) - 1;
+          brickExit = -1.0;
+          continue;
+        }
+#endif
+      }
+#ifdef USE_SKIPPING
+      if (t >= leafExit) {
+        leafExit = cellExit(p0, invD, p, 8.0);
+        if (!leafOccupied(p)) {
+          k = firstSampleAfter(leafExit, t0, uStep, j, k) - 1;
+          leafExit = -1.0;
+          continue;
+        }
+      }
+#else
+      if (!b.resident) continue;
+#endif
+      float texel = sampleBrick(b, p);
+#ifdef MODE_ISO
+      if (texel < uIsoTexel) continue;
+      hitK = k;  // the hit is refined and lit after the loop: the loop stays small
+      break;
+#else
+      vec4 c = classify(texel);
+      if (!(c.a > 0.0)) continue;
+#ifdef USE_SHADING
+      vec3 n;
+      bool inLayer;
+      float gradientLength;
+      bool hasNormal = shadingNormal(b, p, t, t0, entryAxis, entrySign, n, inLayer, gradientLength);
+#ifdef MODE_GM_MODULATED
+      if (!inLayer) c.a *= min(1.0, gradientLength * uGradientMaxInv);
+      if (!(c.a > 0.0)) continue;
+#endif
+      c.rgb = shadePhong(c.rgb, n, hasNormal, dir);
+#endif
+      compositeSample(acc, c.rgb, c.a);
+      if (acc.a >= uEarlyTermination) break;
+#endif
+    }
+#ifdef MODE_ISO
+    if (hitK >= 0) {
+      float t = t0 + (float(hitK) + j) * uStep;
+      float tHit = hitK > 0 ? refineIso(p0, d, t0 + (float(hitK - 1) + j) * uStep, t) : t;
+      vec3 pHit = p0 + tHit * d;
+      Brick bHit = brickAt(pHit);
+      if (!bHit.resident) bHit = brickAt(p0 + t * d);
+      vec3 n;
+      bool inLayer;
+      float gradientLength;
+      bool hasNormal = shadingNormal(bHit, pHit, tHit, t0, entryAxis, entrySign, n, inLayer, gradientLength);
+      acc = vec4(shadePhong(uIsoColour, n, hasNormal, dir), 1.0);
+    }
+#endif
+  }
+  fragColour = vec4(acc.rgb + (1.0 - acc.a) * uBackground.rgb * uBackground.a, acc.a + (1.0 - acc.a) * uBackground.a);
+}

@@ -1,0 +1,15 @@
+// Two-sided Phong with a headlight: light = view direction, so the half vector is the light.
+uniform vec4 uLight;  // ka, kd, ks, shininess
+
+vec3 shadePhong(vec3 rgb, vec3 normal, bool hasNormal, vec3 viewDir) {
+  if (!hasNormal) return rgb * uLight.x;
+  float nl = abs(dot(normal, viewDir));
+  return rgb * (uLight.x + uLight.y * nl) + vec3(uLight.z * pow(nl, uLight.w));
+}
+
+// Normal = -gradient / |gradient|; none for a zero gradient.
+bool normalFromGradient(vec3 g, out vec3 n) {
+  float len = length(g);
+  n = len > 0.0 ? -g / len : vec3(0.0);
+  return len > 0.0;
+}

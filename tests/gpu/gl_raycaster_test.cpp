@@ -1,0 +1,285 @@
+// The GL raycaster against the CPU reference (PSNR), bricked against unbricked, skipping on
+// against off, the composed shaders' units and the program cache. Skipped where no EGL /
+// GL 4.5 core context can be made.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "gpu/egl_context.h"
+#include "gpu/gl_raycaster.h"
+#include "gpu/raycast_program.h"
+#include "gpu/reference_raycaster.h"
+#include "io/memory_source.h"
+#include "io/raw_reader.h"
+#include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/load_scan.h"
+
+namespace ctvdb::gpu {
+namespace {
+
+const std::string kEngine = std::string(CTVDB_SHARED_DATA) + "/engine/engine_256x256x128_uint8.raw";
+
+// A phantom-like part: a rounded block of material with a bore and spherical pores in air,
+// smooth edges (about two voxels wide), anisotropic spacing, dims not multiples of a brick.
+// The same part as int16 (stored with an offset) or float32 (R32F atlas): values - 20000.
+sparse::Volume phantomVolume(io::VoxelType type = io::VoxelType::UInt16) {
+  io::ScanInfo info;
+  info.dims = {76, 70, 60};
+  info.type = type;
+  info.spacing = {0.5, 0.5, 0.6};
+  info.origin = {-3.0, 2.0, 1.0};
+  std::vector<std::uint16_t> v(static_cast<std::size_t>(info.voxelCount()));
+  const double pores[4][4] = {{30, 30, 30, 5}, {50, 40, 25, 3.5}, {25, 45, 40, 4}, {48, 22, 38, 2.5}};
+  for (int z = 0; z < 60; ++z)
+    for (int y = 0; y < 70; ++y)
+      for (int x = 0; x < 76; ++x) {
+        // Signed distance (voxels) to the block 10..66 x 10..60 x 8..52, minus bore and pores.
+        const double dx = std::max(10.0 - x, x - 66.0), dy = std::max(10.0 - y, y - 60.0), dz = std::max(8.0 - z, z - 52.0);
+        double d = std::max(dx, std::max(dy, dz));
+        const double bore = 7.0 - std::hypot(x - 38.0, y - 35.0);
+        d = std::max(d, z > 30 ? bore : -1e9);
+        for (const auto& p : pores) d = std::max(d, p[3] - std::sqrt((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2])));
+        const double inside = 0.5 - 0.5 * std::tanh(d / 1.2);
+        const double noise = 300.0 * std::sin(0.9 * x + 1.7 * y + 2.3 * z);
+        v[(static_cast<std::size_t>(z) * 70 + y) * 76 + x] =
+            static_cast<std::uint16_t>(std::clamp(2000.0 + 38000.0 * inside + noise * inside, 0.0, 65535.0));
+      }
+  if (type == io::VoxelType::Int16) {
+    std::vector<std::int16_t> w(v.begin(), v.end());
+    for (auto& x : w) x = static_cast<std::int16_t>(int(x) - 20000);
+    io::MemorySource<std::int16_t> source(info, std::move(w), "phantom-int16");
+    return sparse::ingest(source);
+  }
+  if (type == io::VoxelType::Float32) {
+    std::vector<float> w(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) w[i] = float(v[i]) - 20000.0f;
+    io::MemorySource<float> source(info, std::move(w), "phantom-float");
+    return sparse::ingest(source);
+  }
+  io::MemorySource<std::uint16_t> source(info, std::move(v), "phantom");
+  return sparse::ingest(source);
+}
+
+sparse::Volume engineVolume() {
+  sparse::LoadOptions o;
+  o.raw.dims = {256, 256, 128};
+  o.raw.type = io::VoxelType::UInt8;
+  return sparse::loadScan(kEngine, o);
+}
+
+class GlTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    try {
+      context_ = std::make_unique<EglContext>();
+    } catch (const GlUnavailable& e) {
+      skipReason_ = e.what();
+    }
+  }
+  static void TearDownTestSuite() { context_.reset(); }
+  void SetUp() override {
+    if (!context_) GTEST_SKIP() << skipReason_;
+    context_->makeCurrent();
+  }
+  static std::unique_ptr<EglContext> context_;
+  static std::string skipReason_;
+};
+std::unique_ptr<EglContext> GlTest::context_;
+std::string GlTest::skipReason_;
+
+RenderParams smallFrame(RenderMode mode, double iso) {
+  RenderParams p;
+  p.mode = mode;
+  p.width = p.height = 128;
+  p.isoValue = iso;
+  return p;
+}
+
+const RenderMode kModes[] = {RenderMode::Iso, RenderMode::Dvr, RenderMode::DvrShaded, RenderMode::GmModulated};
+
+// The share of pixels that are not the (black) background: the frame shows something.
+double coverage(const Image& img) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4) n += img.rgba[i] || img.rgba[i + 1] || img.rgba[i + 2];
+  return double(n) / (img.rgba.size() / 4);
+}
+
+void expectMatchesReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, const RenderParams& p,
+                            GlRaycaster& gl, double gradientMax, const char* what) {
+  const Image ref = renderReference(volume, tf, gradientMax, p);
+  const Image img = gl.render(p);
+  const double db = psnr(ref, img);
+  EXPECT_GT(coverage(ref), 0.05) << what << " " << toString(p.mode) << ": the frame shows (almost) nothing";
+  EXPECT_GE(db, 40.0) << what << " " << toString(p.mode) << ": PSNR " << db << " dB, max diff " << maxDifference(ref, img);
+  std::printf("[ psnr ] %-12s %-13s %6.2f dB (max diff %d, coverage %.2f)\n", what, toString(p.mode), db,
+              maxDifference(ref, img), coverage(ref));
+}
+
+TEST(ComposedShader, OnlyTheUnitsTheSceneUses) {
+  RenderParams p;
+  p.mode = RenderMode::Dvr;
+  const std::string dvr = composedShaderSource(p);
+  EXPECT_EQ(dvr.rfind("#version 450 core", 0), 0u);
+  EXPECT_EQ(dvr.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_EQ(dvr.find("unit: gradient.glsl"), std::string::npos);
+  EXPECT_EQ(dvr.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_EQ(dvr.find("unit: jitter.glsl"), std::string::npos);
+  EXPECT_EQ(dvr.find("unit: iso_refine.glsl"), std::string::npos);
+  EXPECT_NE(dvr.find("unit: occupancy_skip.glsl"), std::string::npos);
+  EXPECT_NE(dvr.find("unit: classify_1d.glsl"), std::string::npos);
+  p.skipping = false;
+  EXPECT_EQ(composedShaderSource(p).find("unit: occupancy_skip.glsl"), std::string::npos);
+
+  p.mode = RenderMode::DvrShaded;
+  p.jitter = true;
+  p.clip.enabled = true;
+  p.clip.max = {10, 10, 10};
+  const std::string full = composedShaderSource(p);
+  EXPECT_NE(full.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_NE(full.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_NE(full.find("unit: jitter.glsl"), std::string::npos);
+  EXPECT_NE(full.find("#define USE_ILLUMINATED_CLIP"), std::string::npos);
+
+  p.mode = RenderMode::Iso;
+  const std::string iso = composedShaderSource(p);
+  EXPECT_NE(iso.find("unit: iso_refine.glsl"), std::string::npos);
+  EXPECT_EQ(iso.find("unit: classify_1d.glsl"), std::string::npos);
+  EXPECT_EQ(iso.find("unit: composite.glsl"), std::string::npos);
+}
+
+TEST_F(GlTest, ProgramCacheReusesPrograms) {
+  ProgramCache cache;
+  RenderParams p;
+  const unsigned a = cache.program(raycastVertexRecipe(), raycastFragmentRecipe(p));
+  EXPECT_NE(a, 0u);
+  EXPECT_EQ(cache.program(raycastVertexRecipe(), raycastFragmentRecipe(p)), a);
+  p.camera.azimuthDeg = 80;  // not part of the combination
+  EXPECT_EQ(cache.program(raycastVertexRecipe(), raycastFragmentRecipe(p)), a);
+  EXPECT_EQ(cache.size(), 1u);
+  p.mode = RenderMode::Iso;
+  EXPECT_NE(cache.program(raycastVertexRecipe(), raycastFragmentRecipe(p)), a);
+  EXPECT_EQ(cache.size(), 2u);
+}
+
+TEST_F(GlTest, PhantomMatchesReferenceInEveryMode) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction1D tf = io::transferFunctionPreset("part-translucent");
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction(tf);
+  for (RenderMode m : kModes) expectMatchesReference(v, tf, smallFrame(m, 21000), gl, stats.gradientMax, "phantom");
+}
+
+TEST_F(GlTest, PhantomClipJitterStepMatchReference) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction1D tf = io::transferFunctionPreset("part");
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction(tf);
+  for (RenderMode m : kModes) {
+    RenderParams p = smallFrame(m, 21000);
+    p.clip.enabled = true;
+    p.clip.min = {0, 35, 0};  // the camera (at -y) looks at the cut face
+    p.clip.max = {75, 69, 69};
+    p.clip.layer = 1.0;
+    p.jitter = true;
+    p.stepVoxels = 0.7;
+    p.camera.azimuthDeg = -60;
+    expectMatchesReference(v, tf, p, gl, stats.gradientMax, "phantom-clip");
+    if (m == RenderMode::DvrShaded || m == RenderMode::Iso) {
+      const Image lit = gl.render(p);
+      p.clip.illuminated = false;
+      EXPECT_GT(maxDifference(lit, gl.render(p)), 10) << toString(m) << ": the clip layer is not lit by the face";
+      expectMatchesReference(v, tf, p, gl, stats.gradientMax, "phantom-cut");
+    }
+  }
+}
+
+TEST_F(GlTest, Int16AndFloatScansMatchReference) {
+  for (io::VoxelType type : {io::VoxelType::Int16, io::VoxelType::Float32}) {
+    const sparse::Volume v = phantomVolume(type);
+    const sparse::LeafStats stats = sparse::computeLeafStats(v);
+    const io::TransferFunction1D tf = io::transferFunctionPreset("part-translucent");
+    GlRaycaster gl(v, stats);
+    gl.setTransferFunction(tf);
+    const char* what = type == io::VoxelType::Int16 ? "int16" : "float32";
+    for (RenderMode m : {RenderMode::Iso, RenderMode::DvrShaded})
+      expectMatchesReference(v, tf, smallFrame(m, 1000), gl, stats.gradientMax, what);
+  }
+}
+
+TEST_F(GlTest, SkippingDoesNotChangeTheImage) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction(io::transferFunctionPreset("part-translucent"));
+  for (RenderMode m : kModes) {
+    RenderParams p = smallFrame(m, 21000);
+    p.jitter = m == RenderMode::Dvr;
+    const Image on = gl.render(p);
+    p.skipping = false;
+    const Image off = gl.render(p);
+    EXPECT_EQ(maxDifference(on, off), 0) << toString(m);
+  }
+}
+
+TEST_F(GlTest, BrickedEqualsUnbricked) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction1D tf = io::transferFunctionPreset("part-translucent");
+  GlRaycaster bricked(v, stats, 16);   // small bricks: every ray crosses many seams
+  GlRaycaster whole(v, stats, 80);     // one brick covers the scan
+  bricked.setTransferFunction(tf);
+  whole.setTransferFunction(tf);
+  for (RenderMode m : kModes) {
+    RenderParams p = smallFrame(m, 21000);
+    p.camera.azimuthDeg = 10;
+    p.camera.elevationDeg = 5;
+    const Image a = bricked.render(p), b = whole.render(p);
+    EXPECT_LE(maxDifference(a, b), 1) << toString(m);
+  }
+  EXPECT_GT(bricked.atlas().stats().residentBricks, 20);
+  EXPECT_EQ(whole.atlas().stats().residentBricks, 1);
+}
+
+TEST_F(GlTest, ResidentBricksAreNotUploadedAgain) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats);
+  RenderParams p = smallFrame(RenderMode::Dvr, 0);
+  p.width = p.height = 16;
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  gl.render(p);
+  const auto first = gl.atlas().stats();
+  EXPECT_GT(first.uploadedBricks, 0);
+  EXPECT_GT(first.atlasBytes, 0);
+  gl.setTransferFunction(io::transferFunctionPreset("dense"));
+  gl.render(p);
+  EXPECT_EQ(gl.atlas().stats().uploadedBricks, 0);  // the dense material's bricks are resident
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  gl.render(p);
+  EXPECT_EQ(gl.atlas().stats().uploadedBricks, 0);
+  EXPECT_EQ(gl.atlas().stats().residentBricks, first.residentBricks);
+}
+
+TEST_F(GlTest, EngineMatchesReferenceInEveryMode) {
+  if (!std::ifstream(kEngine).good()) GTEST_SKIP() << "no " << kEngine;
+  const sparse::Volume v = engineVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction1D tf = io::transferFunctionPreset("part-translucent");
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction(tf);
+  for (RenderMode m : kModes) expectMatchesReference(v, tf, smallFrame(m, 100), gl, stats.gradientMax, "engine");
+  RenderParams p = smallFrame(RenderMode::DvrShaded, 100);
+  p.clip.enabled = true;
+  p.clip.min = {0, 0, 0};
+  p.clip.max = {255, 127, 127};
+  p.clip.layer = 2.0;
+  expectMatchesReference(v, tf, p, gl, stats.gradientMax, "engine-clip");
+}
+
+}  // namespace
+}  // namespace ctvdb::gpu

@@ -1,0 +1,96 @@
+// ctvdb render SCAN --mode M --out IMG.png: one frame through the GL raycaster (headless EGL),
+// or through the CPU reference with --reference.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "gpu/egl_context.h"
+#include "gpu/gl_raycaster.h"
+#include "gpu/reference_raycaster.h"
+#include "io/png_writer.h"
+#include "ui/cli/commands.h"
+#include "ui/cli/render_options.h"
+#include "ui/cli/scan_options.h"
+
+namespace ctvdb::cli {
+namespace {
+
+struct RenderCommandArgs {
+  std::string mode = "dvr-shaded";
+  std::vector<double> clip;
+  double clipLayer = 0.0;
+  bool jitter = false, noSkipping = false, reference = false, dumpShader = false;
+  std::string out;
+};
+
+io::RgbImage toRgb(const gpu::Image& image) {
+  io::RgbImage rgb;
+  rgb.resize(image.width, image.height);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(image.width) * image.height; ++i)
+    for (int c = 0; c < 3; ++c) rgb.rgb[i * 3 + c] = image.rgba[i * 4 + c];
+  return rgb;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app) {
+  auto scan = std::make_shared<ScanArgs>();
+  auto render = std::make_shared<RenderArgs>();
+  auto a = std::make_shared<RenderCommandArgs>();
+  auto* cmd = app.add_subcommand("render", "Render one frame (GL raycaster, headless) into a PNG");
+  addScanOptions(*cmd, *scan);
+  addRenderOptions(*cmd, *render);
+  cmd->add_option("--mode", a->mode, "iso|dvr|dvr-shaded|gm-modulated (default dvr-shaded)")
+      ->check(CLI::IsMember({"iso", "dvr", "dvr-shaded", "gm-modulated"}));
+  cmd->add_option("--clip", a->clip, "X0 Y0 Z0 X1 Y1 Z1: clip box in voxels (inclusive)")->expected(6)->allow_extra_args(false);
+  cmd->add_option("--clip-layer", a->clipLayer, "Illuminated layer behind the clip faces, world units")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--jitter", a->jitter, "Jitter the ray starts per pixel");
+  cmd->add_flag("--no-skipping", a->noSkipping, "Sample the empty space too (same image, slower)");
+  cmd->add_flag("--reference", a->reference, "Render with the CPU reference raycaster instead of GL");
+  cmd->add_flag("--dump-shader", a->dumpShader, "Print the composed fragment shader to stdout");
+  cmd->add_option("--out", a->out, "Output PNG");
+  cmd->callback([scan, render, a] {
+    if (a->out.empty() && !a->dumpShader) throw CLI::RequiredError("--out");
+    const sparse::Volume v = loadVolume(*scan);
+    io::ProgressBar progress(progressEnabled());
+    const sparse::ScanAnalysis analysis = sparse::analyzeScan(v, scanCache(*scan), &progress);
+    gpu::RenderParams p = renderParams(*render, analysis);
+    gpu::parseRenderMode(a->mode, &p.mode);
+    p.jitter = a->jitter;
+    p.skipping = !a->noSkipping;
+    if (a->clip.size() == 6) {
+      p.clip.enabled = true;
+      p.clip.min = {a->clip[0], a->clip[1], a->clip[2]};
+      p.clip.max = {a->clip[3], a->clip[4], a->clip[5]};
+      p.clip.layer = a->clipLayer;
+    }
+    if (a->dumpShader) std::cout << gpu::composedShaderSource(p);
+    if (a->out.empty()) return;
+    const io::TransferFunction1D tf = renderTransferFunction(*render);
+    const auto t0 = std::chrono::steady_clock::now();
+    gpu::Image image;
+    std::string engine = "CPU reference";
+    if (a->reference) {
+      image = gpu::renderReference(v, tf, analysis.stats.gradientMax, p);
+    } else {
+      gpu::EglContext context;
+      gpu::GlRaycaster gl(v, analysis.stats);
+      gl.setTransferFunction(tf);
+      image = gl.render(p);
+      engine = context.description();
+      const auto& s = gl.atlas().stats();
+      std::fprintf(stderr, "atlas: %lld of %lld bricks resident, %.1f MB (%.0f%% over the %lld active leaves)\n",
+                   static_cast<long long>(s.residentBricks),
+                   static_cast<long long>(gl.atlas().bricks()[0]) * gl.atlas().bricks()[1] * gl.atlas().bricks()[2],
+                   s.atlasBytes / 1e6, 100.0 * s.overhead(), static_cast<long long>(s.activeLeaves));
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    io::writePng(a->out, toRgb(image));
+    std::fprintf(stderr, "wrote %s (%dx%d, %s, iso %g, %.0f ms with setup, %s)\n", a->out.c_str(), p.width, p.height,
+                 gpu::toString(p.mode), p.isoValue, ms, engine.c_str());
+  });
+}
+
+}  // namespace ctvdb::cli
