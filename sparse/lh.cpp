@@ -21,6 +21,7 @@
 #include "sparse/lh_grid.h"
 #include "sparse/sample_window.h"
 #include "sparse/trilinear_sampler.h"
+#include "sparse/vdb_write.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -437,18 +438,7 @@ void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& pat
     g->insertMeta("units", openvdb::StringMetadata(scan.units));
     grids.push_back(g);
   }
-  io::AtomicFile out(path);
-  try {
-    openvdb::io::File file(out.tempPath());
-    file.setCompression(openvdb::io::COMPRESS_BLOSC);
-    file.write(grids);
-    file.close();
-  } catch (const std::exception& e) {
-    throw io::OutputError(path, std::string("cannot write: ") + e.what());
-  }
-  struct stat st {};
-  if (::stat(out.tempPath().c_str(), &st) != 0 || st.st_size == 0) throw io::OutputError(path, "write failed");
-  out.commitWritten();
+  writeGridsAtomically(path, grids);
 }
 
 }  // namespace ctvdb::sparse

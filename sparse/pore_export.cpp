@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "sparse/vdb_write.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -107,17 +108,7 @@ void writePoresVdb(const Volume& volume, const FeatureSize& fs, const std::vecto
                                static_cast<openvdb::GridBase*>(mask.get())})
     addMetadata(*g, volume, settings, pores.size());
 
-  io::AtomicFile out(path);
-  try {
-    openvdb::io::File file(out.tempPath());
-    file.write(openvdb::GridCPtrVec{poreId, featureSize, mask});
-    file.close();
-  } catch (const std::exception& e) {
-    throw io::OutputError(path, std::string("cannot write: ") + e.what());
-  }
-  struct stat st {};
-  if (::stat(out.tempPath().c_str(), &st) != 0 || st.st_size == 0) throw io::OutputError(path, "write failed");
-  out.commitWritten();
+  writeGridsAtomically(path, openvdb::GridCPtrVec{poreId, featureSize, mask});
 }
 
 std::string poresCsvHeader() {

@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "sparse/float_grid_copy.h"
+#include "sparse/vdb_write.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -52,18 +53,7 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat)
   }
   grid->setName("density");
   addMetadata(*grid, volume.info(), asFloat);
-  io::AtomicFile out(path);
-  try {
-    openvdb::io::File file(out.tempPath());
-    file.setCompression(openvdb::io::COMPRESS_BLOSC);
-    file.write(openvdb::GridCPtrVec{grid});
-    file.close();
-  } catch (const std::exception& e) {
-    throw io::OutputError(path, std::string("cannot write: ") + e.what());
-  }
-  struct stat st {};
-  if (::stat(out.tempPath().c_str(), &st) != 0 || st.st_size == 0) throw io::OutputError(path, "write failed");
-  out.commitWritten();
+  writeGridsAtomically(path, openvdb::GridCPtrVec{grid});
 }
 
 Volume readVolumeVdb(const std::string& path) {

@@ -5,6 +5,7 @@
 
 #include "io/atomic_file.h"
 #include "sparse/histogram_image.h"
+#include "sparse/histogram_csv.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/scan_options.h"
 
@@ -23,18 +24,6 @@ std::string csv1d(const sparse::Histograms& h) {
   return s;
 }
 
-std::string csv2d(const sparse::Histograms& h) {
-  std::string s;
-  s.reserve(256 * 256 * 4);
-  for (int g = 0; g < 256; ++g) {
-    for (int d = 0; d < 256; ++d) {
-      if (d) s += ',';
-      s += std::to_string(h.at(d, g));
-    }
-    s += '\n';
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -53,7 +42,7 @@ void addHistogramCommand(CLI::App& app) {
     const sparse::ScanAnalysis a = sparse::analyzeScan(v, scanCache(*args), &progress);
     const auto& h = a.histograms;
     io::writeFileAtomically(*prefix + "_1d.csv", csv1d(h));
-    io::writeFileAtomically(*prefix + "_2d.csv", csv2d(h));
+    io::writeFileAtomically(*prefix + "_2d.csv", sparse::histogram2dCsv(h.densityGradient));
     io::writePng(*prefix + "_2d.png", sparse::histogramImage2D(h.densityGradient, *image));
     std::fprintf(stderr, "wrote %s_1d.csv, %s_2d.csv, %s_2d.png (values %g..%g, gradient max %g, cap %llu)%s\n",
                  prefix->c_str(), prefix->c_str(), prefix->c_str(), h.valueMin, h.valueMax, h.gradientMax,

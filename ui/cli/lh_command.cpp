@@ -9,25 +9,13 @@
 #include "io/atomic_file.h"
 #include "sparse/histogram_image.h"
 #include "sparse/lh.h"
+#include "sparse/histogram_csv.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/scan_options.h"
 
 namespace ctvdb::cli {
 namespace {
 
-// 256 rows (second-value bin 0 first) of 256 counts (first-value bin 0 first).
-std::string histogramCsv(const std::vector<std::uint64_t>& h) {
-  std::string s;
-  s.reserve(256 * 256 * 4);
-  for (int y = 0; y < 256; ++y) {
-    for (int x = 0; x < 256; ++x) {
-      if (x) s += ',';
-      s += std::to_string(h[static_cast<std::size_t>(y) * 256 + x]);
-    }
-    s += '\n';
-  }
-  return s;
-}
 
 struct LhArgs {
   std::string prefix;
@@ -65,7 +53,7 @@ void addLhCommand(CLI::App& app) {
     const sparse::LhVolume out = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sparse::writeLhVdb(out, v, lh->prefix + ".vdb");
-    io::writeFileAtomically(lh->prefix + "_hist.csv", histogramCsv(out.histogram()));
+    io::writeFileAtomically(lh->prefix + "_hist.csv", sparse::histogram2dCsv(out.histogram()));
     io::writePng(lh->prefix + "_hist.png", sparse::histogramImage2D(out.histogram(), lh->image));
     std::fprintf(stderr,
                  "threshold %g%s, step %g, max steps %d: %lld traced voxels of %lld, %lld traces at the limit or edge, "

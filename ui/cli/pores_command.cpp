@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "sparse/histogram_image.h"
 #include "sparse/pore_export.h"
+#include "sparse/histogram_csv.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/scan_options.h"
 
@@ -22,17 +23,6 @@ struct PoreArgs {
   int connectivity = 6;
 };
 
-std::string sizeHistogramCsv(const std::vector<std::uint64_t>& h) {
-  std::string s;
-  for (int y = 0; y < 256; ++y) {
-    for (int x = 0; x < 256; ++x) {
-      if (x) s += ',';
-      s += std::to_string(h[static_cast<std::size_t>(y) * 256 + x]);
-    }
-    s += '\n';
-  }
-  return s;
-}
 
 void runPores(const PoreArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -55,7 +45,7 @@ void runPores(const PoreArgs& a) {
   if (!a.csv.empty()) sparse::writePoresCsv(volume, pores, a.csv);
   if (!a.json.empty()) sparse::writePoresJson(volume, pores, s, a.json);
   if (!a.histogram.empty()) {
-    io::writeFileAtomically(a.histogram + "_fs.csv", sizeHistogramCsv(fs.histogram()));
+    io::writeFileAtomically(a.histogram + "_fs.csv", sparse::histogram2dCsv(fs.histogram()));
     io::writePng(a.histogram + "_fs.png", sparse::histogramImage2D(fs.histogram(), {true, 0}));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
