@@ -96,15 +96,25 @@ MaterialLevels findMaterialLevels(const Histograms& hist) {
     }
     significant.push_back(c);
   }
-  // Air is the darkest significant peak; the main material the most voluminous one above it.
-  // Bumps between them (partial volume at surfaces) are not materials; peaks above the main
-  // material are denser materials (inserts).
+  // Air and the main material: the pair of peaks (a below m) with the largest
+  // sqrt(mass_a * mass_m) * (value_m - value_a), i.e. two big, well separated populations. Peaks
+  // below the air (padding outside the reconstruction circle) and bumps between the two (partial
+  // volume at surfaces) are not materials; peaks above the main material are denser materials.
   std::vector<int> peaks;
   if (significant.size() >= 2) {
-    int main = 1;
-    for (int i = 2; i < static_cast<int>(significant.size()); ++i)
-      if (massAround(significant[i]) > massAround(significant[main])) main = i;
-    peaks.push_back(significant[0]);
+    int air = 0, main = 1;
+    double best = -1;
+    for (int a = 0; a < static_cast<int>(significant.size()); ++a)
+      for (int m = a + 1; m < static_cast<int>(significant.size()); ++m) {
+        const double score =
+            std::sqrt(massAround(significant[a]) * massAround(significant[m])) * (significant[m] - significant[a]);
+        if (score > best) {
+          best = score;
+          air = a;
+          main = m;
+        }
+      }
+    peaks.push_back(significant[air]);
     for (int i = main; i < static_cast<int>(significant.size()); ++i) peaks.push_back(significant[i]);
   }
   MaterialLevels levels;

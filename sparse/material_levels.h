@@ -25,7 +25,8 @@ struct MaterialLevels {
 };
 
 // Peaks of the smoothed 1D histogram that hold at least 0.2 % of the voxels and stand out of
-// the valley to their neighbours; with a single peak, Otsu's threshold splits it in two.
+// the valley to their neighbours. Air and the main material are the pair of peaks with the
+// largest sqrt(mass * mass) * separation; with a single peak, Otsu's threshold splits it in two.
 MaterialLevels findMaterialLevels(const Histograms& histograms);
 
 }  // namespace ctvdb::sparse

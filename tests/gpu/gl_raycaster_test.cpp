@@ -3,6 +3,9 @@
 // GL 4.5 core context can be made.
 #include <gtest/gtest.h>
 
+#include "sparse/histogram.h"
+#include "sparse/material_levels.h"
+
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -279,6 +282,37 @@ TEST_F(GlTest, EngineMatchesReferenceInEveryMode) {
   p.clip.max = {255, 127, 127};
   p.clip.layer = 2.0;
   expectMatchesReference(v, tf, p, gl, stats.gradientMax, "engine-clip");
+}
+
+// The other real scans in ../shared/data: uint16 (walnut), uint8 (tooth), int16 with anisotropic
+// spacing (headsq), each in every mode, with the iso value from their own histogram.
+TEST_F(GlTest, SharedScansMatchReferenceInEveryMode) {
+  struct Scan {
+    std::string path;
+    std::array<double, 3> spacing;
+  };
+  const std::string d = CTVDB_SHARED_DATA;
+  const Scan scans[] = {{d + "/walnut/walnut_128x96x114_uint16.raw", {1, 1, 1}},
+                        {d + "/tooth/tooth_103x94x161_uint8.raw", {1, 1, 1}},
+                        {d + "/headsq/headsq_64x64x93_int16.raw", {3.2, 3.2, 1.5}}};
+  int rendered = 0;
+  for (const Scan& scan : scans) {
+    if (!std::ifstream(scan.path).good()) continue;
+    sparse::LoadOptions o;
+    o.raw.spacing = scan.spacing;
+    const sparse::Volume v = sparse::loadScan(scan.path, o);
+    const sparse::LeafStats stats = sparse::computeLeafStats(v);
+    const io::TransferFunction1D tf = io::transferFunctionPreset("part-translucent");
+    const double iso = sparse::findMaterialLevels(sparse::computeHistograms(v, stats.gradientMax)).thresholds[0];
+    GlRaycaster gl(v, stats);
+    gl.setTransferFunction(tf);
+    for (RenderMode m : kModes) {
+      RenderParams p = smallFrame(m, iso);
+      expectMatchesReference(v, tf, p, gl, stats.gradientMax, scan.path.c_str());
+    }
+    ++rendered;
+  }
+  if (rendered == 0) GTEST_SKIP() << "no shared scans";
 }
 
 }  // namespace
