@@ -11,5 +11,6 @@ void addPhantomCommand(CLI::App& app);
 void addLhCommand(CLI::App& app);
 void addPoresCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
+void addTf2dCommand(CLI::App& app);
 
 }  // namespace ctvdb::cli

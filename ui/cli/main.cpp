@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   ctvdb::cli::addLhCommand(app);
   ctvdb::cli::addPoresCommand(app);
   ctvdb::cli::addRenderCommand(app);
+  ctvdb::cli::addTf2dCommand(app);
   ctvdb::bench::addBenchCommands(app);
   try {
     app.parse(argc, argv);
