@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "gpu/block_culling.h"
+#include "gpu/block_culling_2d.h"
 #include "gpu/frame_geometry.h"
 #include "gpu/raycast_program.h"
 
@@ -44,12 +45,22 @@ GlRaycaster::GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& 
   glTextureParameteri(tfTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   table_.assign(256, {0, 0, 0, 0});
   glTextureSubImage1D(tfTexture_, 0, 0, 256, GL_RGBA, GL_FLOAT, table_.data());
+  constexpr int n = io::kTf2dSize;
+  glCreateTextures(GL_TEXTURE_2D, 1, &tf2dTexture_);
+  glTextureStorage2D(tf2dTexture_, 1, GL_RGBA32F, n, n);
+  glTextureParameteri(tf2dTexture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(tf2dTexture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tf2dTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tf2dTexture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  table2d_.assign(static_cast<std::size_t>(n) * n, {0, 0, 0, 0});
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(tf2dTexture_, 0, 0, 0, n, n, GL_RGBA, GL_FLOAT, table2d_.data());
 }
 
 GlRaycaster::~GlRaycaster() {
   glDeleteFramebuffers(1, &fbo_);
-  const GLuint textures[2] = {colour_, tfTexture_};
-  glDeleteTextures(2, textures);
+  const GLuint textures[3] = {colour_, tfTexture_, tf2dTexture_};
+  glDeleteTextures(3, textures);
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -60,14 +71,26 @@ void GlRaycaster::setTransferFunction(const io::TransferFunction1D& tf) {
   ++tfVersion_;
 }
 
+void GlRaycaster::setTransferFunction2D(const io::TransferFunction2D& tf) {
+  constexpr int n = io::kTf2dSize;
+  table2d_ = tf.lookupTable();
+  glTextureSubImage2D(tf2dTexture_, 0, 0, 0, n, n, GL_RGBA, GL_FLOAT, table2d_.data());
+  ++tf2dVersion_;
+}
+
 void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
   const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
   const bool iso = params.mode == RenderMode::Iso;
   char isoKey[64];
   std::snprintf(isoKey, sizeof(isoKey), "iso:%.17g", params.isoValue);
-  const std::string key = iso ? std::string(isoKey) : "tf:" + std::to_string(tfVersion_);
+  const bool gm2d = isGm2d(params.mode);
+  const std::string key = iso    ? std::string(isoKey)
+                          : gm2d ? "tf2d:" + std::to_string(tf2dVersion_)
+                                 : "tf:" + std::to_string(tfVersion_);
   if (key == activeKey_) return;
-  if (iso) {
+  if (gm2d) {
+    atlas_->update(activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax));
+  } else if (iso) {
     atlas_->update(activeBlocksIso(stats_, params.isoValue));
   } else {
     std::vector<float> alpha(table_.size());
@@ -175,6 +198,7 @@ void GlRaycaster::draw(const RenderParams& params) {
   glBindTextureUnit(1, atlas_->pageTableTexture());
   glBindTextureUnit(2, tfTexture_);
   glBindTextureUnit(3, atlas_->occupancyTexture());
+  glBindTextureUnit(4, tf2dTexture_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, g.width, g.height);
   glDisable(GL_DEPTH_TEST);

@@ -12,6 +12,7 @@
 #include "gpu/program_cache.h"
 #include "gpu/reference_raycaster.h"
 #include "io/transfer_function_1d.h"
+#include "io/transfer_function_2d.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/volume.h"
 
@@ -27,6 +28,9 @@ class GlRaycaster {
 
   // Without a transfer function, iso surfaces are white and the dvr modes see nothing.
   void setTransferFunction(const io::TransferFunction1D& tf);
+  // The 2D (density x gradient magnitude) transfer function of the gm2d modes; without one they
+  // see nothing. Uploaded as a 256 x 256 RGBA32F texture (GL_LINEAR, clamp to edge).
+  void setTransferFunction2D(const io::TransferFunction2D& tf);
 
   // Draws the frame into the framebuffer object (no read-back).
   void draw(const RenderParams& params);
@@ -46,6 +50,9 @@ class GlRaycaster {
   ProgramCache programs_;
   std::optional<io::TransferFunction1D> tf_;
   std::vector<std::array<float, 4>> table_;
+  std::vector<std::array<float, 4>> table2d_;  // 256 x 256, index gBin * 256 + dBin
+  unsigned tf2dTexture_ = 0;
+  int tf2dVersion_ = 0;
   unsigned tfTexture_ = 0, fbo_ = 0, colour_ = 0, vao_ = 0;
   int targetWidth_ = 0, targetHeight_ = 0;
   std::string activeKey_;  // what the atlas's active leaves were computed for

@@ -9,8 +9,9 @@ ShaderRecipe raycastVertexRecipe() { return {{}, {"fullscreen.vert.glsl"}}; }
 ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   const RenderMode mode = params.mode;
   const bool iso = mode == RenderMode::Iso;
-  const bool shading = mode != RenderMode::Dvr;  // gm-modulated is Phong-shaded too
-  const bool gradient = shading;
+  const bool gm2d = isGm2d(mode);
+  const bool shading = isShaded(mode);  // gm-modulated and gm2d-shaded are Phong-shaded too
+  const bool gradient = shading || gm2d;  // gm2d classifies by the gradient magnitude
   const bool illuminatedClip = params.clip.enabled && params.clip.illuminated && shading;
   ShaderRecipe r;
   switch (mode) {
@@ -18,6 +19,8 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
     case RenderMode::Dvr: r.defines.push_back("MODE_DVR"); break;
     case RenderMode::DvrShaded: r.defines.push_back("MODE_DVR_SHADED"); break;
     case RenderMode::GmModulated: r.defines.push_back("MODE_GM_MODULATED"); break;
+    case RenderMode::Gm2d:
+    case RenderMode::Gm2dShaded: r.defines.push_back("MODE_GM2D"); break;
   }
   r.defines.push_back("APRON " + std::to_string(BrickAtlas::kApron));
   if (iso) r.defines.push_back("ISO_REFINEMENT " + std::to_string(params.isoRefinement));
@@ -30,7 +33,8 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
 
   r.units = {"ray_geometry.glsl", "volume_atlas.glsl"};
   if (params.skipping) r.units.push_back("occupancy_skip.glsl");
-  if (!iso) r.units.push_back("classify_1d.glsl");
+  if (gm2d) r.units.push_back("classify_2d_gm.glsl");
+  else if (!iso) r.units.push_back("classify_1d.glsl");
   if (gradient) r.units.push_back("gradient.glsl");
   if (shading) r.units.push_back("shade_phong.glsl");
   if (illuminatedClip) r.units.push_back("clip_box.glsl");

@@ -34,6 +34,13 @@
 //    LUT at the iso value's normalized density (white when the TF has no points), alpha 1.
 // 10. Background: out.rgb = C + (1 - A) bg.rgb * bg.a, out.a = A + (1 - A) bg.a (premultiplied).
 //    RGBA8: floor(clamp(c, 0, 1) * 255 + 0.5).
+// 11. gm2d / gm2d-shaded: per sample the gradient (always, also unshaded) and the 2D table
+//    tf2d.lookupTable() as floats (256 x 256, index gBin * 256 + dBin), looked up bilinearly with
+//    entry i at coordinate (i + 0.5) / 256 on each axis (what GL_LINEAR with clamp to edge gives at
+//    texture coordinate = the value): x = clamp(256 t - 0.5, 0, 255), blend floor(x) and floor(x) + 1
+//    with frac(x); density t as in 5, gradient g = clamp(|grad| / gradientMax, 0, 1) (0 when
+//    gradientMax <= 0). Then as dvr (gm2d) or dvr-shaded (gm2d-shaded, normal from the same
+//    gradient; in the illuminated clip layer the face's normal, the classification unchanged).
 #include "gpu/reference_raycaster.h"
 
 #include <tbb/blocked_range.h>
@@ -60,6 +67,7 @@ struct Frame {
   double step = 1.0;           // world units
   double layerDepth = 0.0;     // world units
   std::vector<std::array<float, 4>> lut;
+  std::vector<std::array<float, 4>> lut2d;  // gm2d: 256 x 256, index gBin * 256 + dBin
   double vmin = 0, vmax = 0;
   Vec3 origin, invSpacing;
 };
@@ -79,6 +87,28 @@ std::array<double, 4> lookup(const Frame& f, double t) {
   std::array<double, 4> c;
   for (int k = 0; k < 4; ++k) c[k] = (1.0 - w) * f.lut[i0][k] + w * f.lut[i0 + 1][k];
   return c;
+}
+
+// The 2D table at (t, g) in [0,1]^2, bilinear with entry i at (i + 0.5) / 256 on each axis.
+std::array<double, 4> lookup2d(const Frame& f, double t, double g) {
+  constexpr int n = io::kTf2dSize;
+  const auto axis = [](double v, int* i0, double* w) {
+    const double x = std::clamp(v * n - 0.5, 0.0, double(n - 1));
+    *i0 = std::min(static_cast<int>(std::floor(x)), n - 2);
+    *w = x - *i0;
+  };
+  int x0, y0;
+  double wx, wy;
+  axis(t, &x0, &wx);
+  axis(g, &y0, &wy);
+  const auto& a = f.lut2d[static_cast<std::size_t>(y0) * n + x0];
+  const auto& b = f.lut2d[static_cast<std::size_t>(y0) * n + x0 + 1];
+  const auto& c = f.lut2d[static_cast<std::size_t>(y0 + 1) * n + x0];
+  const auto& d = f.lut2d[static_cast<std::size_t>(y0 + 1) * n + x0 + 1];
+  std::array<double, 4> r;
+  for (int k = 0; k < 4; ++k)
+    r[k] = (1.0 - wy) * ((1.0 - wx) * a[k] + wx * b[k]) + wy * ((1.0 - wx) * c[k] + wx * d[k]);
+  return r;
 }
 
 std::uint8_t toByte(double c) {
@@ -149,8 +179,38 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
         }
         prev = t;
       }
+    } else if (isGm2d(p.mode)) {
+      const bool shaded = p.mode == RenderMode::Gm2dShaded;
+      const double gInv = gradientMax > 0 ? 1.0 / gradientMax : 0.0;
+      for (std::int64_t k = 0;; ++k) {
+        const double t = t0 + (static_cast<double>(k) + j) * f.step;
+        if (!(t <= t1)) break;
+        const auto q = position(t);
+        const auto smp = s.sample(q);
+        const double m = smp.magnitude();
+        const std::array<double, 4> rgba =
+            lookup2d(f, normalizedDensity(f, s.value(q)), std::clamp(m * gInv, 0.0, 1.0));
+        const double alpha = rgba[3];
+        if (!(alpha > 0)) continue;
+        std::array<double, 3> colour{rgba[0], rgba[1], rgba[2]};
+        if (shaded) {
+          if (inLayer(t)) {
+            colour = shade(rgba, faceNormal, dir, p.light);
+          } else {
+            double n[3];
+            if (m > 0)
+              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+          }
+        }
+        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
+        const double w = (1.0 - A) * a;
+        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
+        A += w;
+        if (A >= p.earlyTermination) break;
+      }
     } else {
-      const bool shaded = p.mode != RenderMode::Dvr;
+      const bool shaded = isShaded(p.mode);
       const bool gm = p.mode == RenderMode::GmModulated;
       for (std::int64_t k = 0;; ++k) {
         const double t = t0 + (static_cast<double>(k) + j) * f.step;
@@ -187,7 +247,8 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
   out[3] = toByte(A + (1.0 - A) * bg[3]);
 }
 
-Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const RenderParams& p) {
+Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const io::TransferFunction2D* tf2d,
+                const RenderParams& p) {
   const io::ScanInfo& scan = volume.scan();
   Frame f;
   f.g = frameGeometry(scan, p);
@@ -212,6 +273,11 @@ Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, 
   f.vmin = volume.info().minValue;
   f.vmax = volume.info().maxValue;
   f.lut = tf.lookupTable(f.vmin, f.vmax, 256);
+  if (isGm2d(p.mode)) {
+    f.lut2d = tf2d ? tf2d->lookupTable()
+                   : std::vector<std::array<float, 4>>(static_cast<std::size_t>(io::kTf2dSize) * io::kTf2dSize,
+                                                       std::array<float, 4>{0, 0, 0, 0});
+  }
   for (int a = 0; a < 3; ++a) {
     f.origin[a] = scan.origin[a];
     f.invSpacing[a] = 1.0 / scan.spacing[a];
@@ -219,12 +285,11 @@ Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, 
   return f;
 }
 
-}  // namespace
 
-Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, double gradientMax,
-                      const RenderParams& params) {
+Image renderFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const io::TransferFunction2D* tf2d,
+                  double gradientMax, const RenderParams& params) {
   if (params.width < 1 || params.height < 1) throw std::invalid_argument("image size must be positive");
-  const Frame frame = makeFrame(volume, tf, params);
+  const Frame frame = makeFrame(volume, tf, tf2d, params);
   Image image;
   image.width = params.width;
   image.height = params.height;
@@ -241,6 +306,23 @@ Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D
     });
   });
   return image;
+}
+
+}  // namespace
+
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, double gradientMax,
+                      const RenderParams& params) {
+  return renderFrame(volume, tf, nullptr, gradientMax, params);
+}
+
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf,
+                      const io::TransferFunction2D& tf2d, double gradientMax, const RenderParams& params) {
+  return renderFrame(volume, tf, &tf2d, gradientMax, params);
+}
+
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction2D& tf2d, double gradientMax,
+                      const RenderParams& params) {
+  return renderFrame(volume, io::TransferFunction1D{}, &tf2d, gradientMax, params);
 }
 
 double psnr(const Image& a, const Image& b) {

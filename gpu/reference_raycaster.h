@@ -6,6 +6,7 @@
 
 #include "gpu/render_params.h"
 #include "io/transfer_function_1d.h"
+#include "io/transfer_function_2d.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::gpu {
@@ -18,6 +19,14 @@ struct Image {
 // gradientMax: the scan's largest gradient magnitude (sparse::LeafStats::gradientMax), for the
 // gm-modulated mode. Parallel over rows; the result does not depend on the thread count.
 Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf, double gradientMax,
+                      const RenderParams& params);
+
+// The gm2d modes (density x gradient magnitude, thesis §3.3.2): classified by tf2d's lookup table;
+// tf (1D) is still used for the other modes. gradientMax is the gradient axis's range.
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf,
+                      const io::TransferFunction2D& tf2d, double gradientMax, const RenderParams& params);
+// Only the 2D transfer function (what the gm2d modes need; the other modes see an empty 1D TF).
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction2D& tf2d, double gradientMax,
                       const RenderParams& params);
 
 // Peak signal-to-noise ratio over the RGB channels, in dB (infinity for equal images).

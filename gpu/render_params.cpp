@@ -8,12 +8,15 @@ const char* toString(RenderMode mode) {
     case RenderMode::Dvr: return "dvr";
     case RenderMode::DvrShaded: return "dvr-shaded";
     case RenderMode::GmModulated: return "gm-modulated";
+    case RenderMode::Gm2d: return "gm2d";
+    case RenderMode::Gm2dShaded: return "gm2d-shaded";
   }
   return "?";
 }
 
 bool parseRenderMode(const std::string& name, RenderMode* mode) {
-  for (RenderMode m : {RenderMode::Iso, RenderMode::Dvr, RenderMode::DvrShaded, RenderMode::GmModulated})
+  for (RenderMode m : {RenderMode::Iso, RenderMode::Dvr, RenderMode::DvrShaded, RenderMode::GmModulated,
+                       RenderMode::Gm2d, RenderMode::Gm2dShaded})
     if (name == toString(m)) {
       *mode = m;
       return true;

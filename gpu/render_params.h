@@ -21,6 +21,14 @@
 // - Phong with a headlight (light = view direction), two-sided:
 //   colour = rgb * (ka + kd |n.l|) + ks |n.h|^shininess.
 // - gm-modulated: alpha *= min(1, |gradient| / gradientMax), with the scan's gradientMax.
+// - gm2d (thesis Höllt 2007 §3.3.2): each sample is classified by the 2D transfer function's
+//   256 x 256 table (io::TransferFunction2D::lookupTable, straight RGBA, index gBin * 256 + dBin,
+//   entries at the bin centres) at (normalized density t, |gradient| / gradientMax clamped to
+//   [0,1]), bilinear with texel centres at the bin centres: texture coordinate = the normalized
+//   value, so entry i sits at (i + 0.5) / 256 on each axis (clamped to the edge entries outside
+//   [0.5/256, 255.5/256]). Unshaded (colour = LUT rgb) or, gm2d-shaded, Phong as dvr-shaded.
+//   gradientMax <= 0: the gradient coordinate is 0. The illuminated clip layer only replaces the
+//   shading normal; the classification always uses the sample's own gradient.
 // - iso: the first sample with v >= isoValue, refined by `isoRefinement` bisection steps between it
 //   and the previous sample; lit with Phong using the TF colour at isoValue (white without a TF),
 //   opaque.
@@ -35,9 +43,14 @@
 
 namespace ctvdb::gpu {
 
-enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated };
-const char* toString(RenderMode mode);           // "iso", "dvr", "dvr-shaded", "gm-modulated"
+enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated, Gm2d, Gm2dShaded };
+// "iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded"
+const char* toString(RenderMode mode);
 bool parseRenderMode(const std::string& name, RenderMode* mode);
+// Phong-lit modes: everything but dvr and gm2d (iso included).
+inline bool isShaded(RenderMode mode) { return mode != RenderMode::Dvr && mode != RenderMode::Gm2d; }
+// The modes classified by the 2D (density x gradient magnitude) transfer function.
+inline bool isGm2d(RenderMode mode) { return mode == RenderMode::Gm2d || mode == RenderMode::Gm2dShaded; }
 
 struct Camera {
   double azimuthDeg = 35.0;

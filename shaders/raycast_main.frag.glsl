@@ -1,13 +1,14 @@
 // Single-pass raycasting (thesis §3.1): one ray per pixel through the (clipped) box, samples at
 // t0 + (k + j) * step while t <= t1. The mode and the features are #defines set by
-// gpu/raycast_program.cpp: MODE_ISO | MODE_DVR | MODE_DVR_SHADED | MODE_GM_MODULATED;
+// gpu/raycast_program.cpp: MODE_ISO | MODE_DVR | MODE_DVR_SHADED | MODE_GM_MODULATED | MODE_GM2D
+// (with USE_SHADING: gm2d-shaded);
 // USE_GRADIENT, USE_SHADING, USE_SKIPPING, USE_CLIP_BOX, USE_ILLUMINATED_CLIP, USE_JITTER.
 // The details follow gpu/reference_raycaster.cpp's notes.
 uniform vec3 uOrigin, uSpacing;  // world position of voxel (0,0,0)'s centre; world units per voxel
 uniform float uStep;             // world units
 uniform float uEarlyTermination;
 uniform vec4 uBackground;
-uniform float uGradientMaxInv;   // gm-modulated: 1 / the scan's largest gradient magnitude (0: none)
+uniform float uGradientMaxInv;   // gm-modulated, gm2d: 1 / the scan's largest gradient magnitude (0: none)
 
 out vec4 fragColour;
 
@@ -85,6 +86,23 @@ void main() {
       if (texel < uIsoTexel) continue;
       hitK = k;  // the hit is refined and lit after the loop: the loop stays small
       break;
+#elif defined(MODE_GM2D)
+      // Classified by density and gradient magnitude; the clip layer only replaces the normal.
+      vec3 g = gradientAt(b, p);
+      vec4 c = classify2d(texel, length(g) * uGradientMaxInv);
+      if (!(c.a > 0.0)) continue;
+#ifdef USE_SHADING
+      vec3 n = vec3(0.0);
+      bool hasNormal = false;
+#ifdef USE_ILLUMINATED_CLIP
+      hasNormal = clipFaceNormal(entryAxis, entrySign, t, t0, n);
+      if (!hasNormal)
+#endif
+        hasNormal = normalFromGradient(g, n);
+      c.rgb = shadePhong(c.rgb, n, hasNormal, dir);
+#endif
+      compositeSample(acc, c.rgb, c.a);
+      if (acc.a >= uEarlyTermination) break;
 #else
       vec4 c = classify(texel);
       if (!(c.a > 0.0)) continue;

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "io/png_writer.h"
+#include "io/transfer_function_1d.h"
+#include "io/transfer_function_2d.h"
 #include "tests/cli/cli_support.h"
 #include "tests/test_support.h"
 
@@ -60,6 +62,83 @@ TEST(RenderCommand, RefusesUnknownModesAndMissingOutput) {
   const std::string scan = makeScan(dir);
   EXPECT_NE(runCtvdb("render " + scan + " --mode mip --out " + dir.file("x.png")).exitCode, 0);
   EXPECT_NE(runCtvdb("render " + scan + " --mode dvr").exitCode, 0);
+  EXPECT_NE(runCtvdb("render " + scan + " --mode dvr --shaded --out " + dir.file("x.png")).exitCode, 0);
+}
+
+int maxDiffRgb(const ctvdb::io::RgbImage& a, const ctvdb::io::RgbImage& b) {
+  int m = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) m = std::max(m, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
+  return m;
+}
+
+// gm2d: the 2D TF of --tf2d, reference and GL alike, shaded with --shaded.
+TEST(RenderCommand, Gm2dGlMatchesTheReference) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  ctvdb::io::TransferFunction2D tf;
+  tf.widgets = {ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Gauss, 60, 0, 196, 256, {0.9, 0.6, 0.3, 0.2}),
+                ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Solid, 150, 0, 106, 200, {0.3, 0.6, 0.9, 0.05})};
+  ctvdb::io::writeTransferFunction2D(dir.file("a.tf2d"), tf);
+  for (const char* mode : {"gm2d", "gm2d --shaded", "gm2d-shaded"}) {
+    const std::string common =
+        scan + " --mode " + mode + " --tf2d " + dir.file("a.tf2d") + " --size 48 40 --camera 30 20 1.8";
+    const RunResult ref = runCtvdb("render " + common + " --reference --out " + dir.file("ref.png"));
+    ASSERT_EQ(ref.exitCode, 0) << ref.err;
+    EXPECT_NE(ref.err.find(std::string(std::string(mode) == "gm2d" ? "gm2d," : "gm2d-shaded,")), std::string::npos) << ref.err;
+    const RunResult gl = runCtvdb("render " + common + " --out " + dir.file("gl.png"));
+    if (gl.exitCode != 0 && gl.err.find("OpenGL 4.5 unavailable") != std::string::npos) GTEST_SKIP() << gl.err;
+    ASSERT_EQ(gl.exitCode, 0) << gl.err;
+    const auto a = ctvdb::io::readPng(dir.file("ref.png")), b = ctvdb::io::readPng(dir.file("gl.png"));
+    ASSERT_EQ(a.width, 48);
+    ASSERT_EQ(b.width, 48);
+    int lit = 0;
+    for (auto c : a.rgb) lit += c != 0;
+    EXPECT_GT(lit, 48 * 40 / 4) << mode;
+    EXPECT_GE(psnrRgb(a, b), 40.0) << mode;
+  }
+}
+
+// A .tf1d given to --tf2d is converted exactly: gm2d draws what dvr draws with it (--tf).
+TEST(RenderCommand, Gm2dOfATf1dMatchesDvr) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  ctvdb::io::writeTransferFunction1D(dir.file("a.tf1d"), ctvdb::io::transferFunctionPreset("part-translucent"));
+  const std::string common = scan + " --size 48 40 --camera 30 20 1.8 --reference";
+  for (auto [dvr, gm2d] : {std::pair{"dvr", "gm2d"}, std::pair{"dvr-shaded", "gm2d --shaded"}}) {
+    const RunResult a = runCtvdb("render " + common + " --mode " + dvr + " --tf " + dir.file("a.tf1d") + " --out " + dir.file("dvr.png"));
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    const RunResult b = runCtvdb("render " + common + " --mode " + gm2d + " --tf2d " + dir.file("a.tf1d") + " --out " + dir.file("gm2d.png"));
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    EXPECT_LE(maxDiffRgb(ctvdb::io::readPng(dir.file("dvr.png")), ctvdb::io::readPng(dir.file("gm2d.png"))), 1) << gm2d;
+  }
+}
+
+TEST(RenderCommand, Gm2dBrokenTf2dNamesFileAndLine) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  writeText(dir.file("bad.tf2d"), "transfer function definition.2D :\nnode: type: 2 7 color: 1 2 3 4\n");
+  for (const char* engine : {" --reference", ""}) {
+    const RunResult r =
+        runCtvdb("render " + scan + " --mode gm2d --tf2d " + dir.file("bad.tf2d") + engine + " --out " + dir.file("x.png"));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(dir.file("bad.tf2d") + ": line 2: unknown widget kind 7"), std::string::npos) << r.err;
+    EXPECT_FALSE(fileExists(dir.file("x.png")));
+  }
+  // --tf2d belongs to gm2d.
+  EXPECT_NE(runCtvdb("render " + scan + " --mode dvr --tf2d " + dir.file("bad.tf2d") + " --out " + dir.file("x.png")).exitCode, 0);
+}
+
+TEST(RenderCommand, DumpsTheGm2dShader) {
+  TempDir dir;
+  const RunResult r = runCtvdb("render " + makeScan(dir) + " --mode gm2d --dump-shader");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("unit: classify_2d_gm.glsl"), std::string::npos);
+  EXPECT_NE(r.out.find("unit: gradient.glsl"), std::string::npos);
+  EXPECT_EQ(r.out.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_EQ(r.out.find("unit: classify_1d.glsl"), std::string::npos);
+  const RunResult s = runCtvdb("render " + makeScan(dir) + " --mode gm2d --shaded --dump-shader");
+  ASSERT_EQ(s.exitCode, 0) << s.err;
+  EXPECT_NE(s.out.find("unit: shade_phong.glsl"), std::string::npos);
 }
 
 }  // namespace

@@ -151,6 +151,29 @@ TEST(ComposedShader, OnlyTheUnitsTheSceneUses) {
   EXPECT_NE(iso.find("unit: iso_refine.glsl"), std::string::npos);
   EXPECT_EQ(iso.find("unit: classify_1d.glsl"), std::string::npos);
   EXPECT_EQ(iso.find("unit: composite.glsl"), std::string::npos);
+
+  // gm2d: the 2D classification and the gradient, but no lighting unit unless shaded.
+  RenderParams g;
+  g.mode = RenderMode::Gm2d;
+  g.clip.enabled = true;
+  g.clip.max = {10, 10, 10};
+  const std::string gm2d = composedShaderSource(g);
+  EXPECT_NE(gm2d.find("unit: classify_2d_gm.glsl"), std::string::npos);
+  EXPECT_NE(gm2d.find("unit: gradient.glsl"), std::string::npos);
+  EXPECT_EQ(gm2d.find("unit: classify_1d.glsl"), std::string::npos);
+  EXPECT_EQ(gm2d.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_EQ(gm2d.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_EQ(gm2d.find("#define USE_SHADING"), std::string::npos);
+  EXPECT_EQ(gm2d.find("uLight"), std::string::npos);
+  g.mode = RenderMode::Gm2dShaded;
+  const std::string gm2dShaded = composedShaderSource(g);
+  EXPECT_NE(gm2dShaded.find("unit: classify_2d_gm.glsl"), std::string::npos);
+  EXPECT_NE(gm2dShaded.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_NE(gm2dShaded.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_NE(gm2dShaded.find("#define USE_ILLUMINATED_CLIP"), std::string::npos);
+  EXPECT_EQ(composedShaderSource(p).find("unit: classify_2d_gm.glsl"), std::string::npos);
+  p.mode = RenderMode::DvrShaded;
+  EXPECT_EQ(composedShaderSource(p).find("unit: classify_2d_gm.glsl"), std::string::npos);
 }
 
 TEST_F(GlTest, ProgramCacheReusesPrograms) {
@@ -316,4 +339,162 @@ TEST_F(GlTest, SharedScansMatchReferenceInEveryMode) {
 }
 
 }  // namespace
+}  // namespace ctvdb::gpu
+
+namespace ctvdb::gpu {
+namespace {
+
+// A 2D TF that uses the gradient axis: part-translucent converted, plus a bluish peak over the
+// low and middle densities at high gradient magnitudes (the boundaries).
+io::TransferFunction2D boundaryTf2d(const sparse::Volume& v) {
+  io::TransferFunction2D tf =
+      io::fromTransferFunction1D(io::transferFunctionPreset("part-translucent"), v.info().minValue, v.info().maxValue);
+  tf.widgets.push_back(io::Widget::make(io::WidgetKind::Peak, 30, 0, 180, 170, {0.3, 0.5, 1.0, 0.12}));
+  return tf;
+}
+
+const RenderMode kGm2dModes[] = {RenderMode::Gm2d, RenderMode::Gm2dShaded};
+
+void expectGm2dMatchesReference(const sparse::Volume& volume, const io::TransferFunction2D& tf, const RenderParams& p,
+                                GlRaycaster& gl, double gradientMax, const char* what) {
+  const Image ref = renderReference(volume, tf, gradientMax, p);
+  const Image img = gl.render(p);
+  const double db = psnr(ref, img);
+  EXPECT_GT(coverage(ref), 0.05) << what << " " << toString(p.mode) << ": the frame shows (almost) nothing";
+  EXPECT_GE(db, 40.0) << what << " " << toString(p.mode) << ": PSNR " << db << " dB, max diff " << maxDifference(ref, img);
+  std::printf("[ psnr ] %-12s %-13s %6.2f dB (max diff %d, coverage %.2f)\n", what, toString(p.mode), db,
+              maxDifference(ref, img), coverage(ref));
+}
+
+// The key check on GL: a converted 1D TF in gm2d against the 1D TF in dvr (dvr-shaded).
+void expectConvertedMatchesDvr(const sparse::Volume& v, GlRaycaster& gl, const io::TransferFunction1D& tf,
+                               RenderParams p, const char* what) {
+  gl.setTransferFunction(tf);
+  gl.setTransferFunction2D(io::fromTransferFunction1D(tf, v.info().minValue, v.info().maxValue));
+  for (auto [m1, m2] : {std::pair{RenderMode::Dvr, RenderMode::Gm2d}, std::pair{RenderMode::DvrShaded, RenderMode::Gm2dShaded}}) {
+    p.mode = m1;
+    const Image dvr = gl.render(p);
+    p.mode = m2;
+    const Image gm2d = gl.render(p);
+    const double db = psnr(dvr, gm2d);
+    EXPECT_GT(coverage(dvr), 0.05) << what;
+    EXPECT_GE(db, 45.0) << what << " " << toString(m2) << ": max diff " << maxDifference(dvr, gm2d);
+    std::printf("[ gm2d=dvr ] %-14s %-12s %6.2f dB (max diff %d)\n", what, toString(m2), db, maxDifference(dvr, gm2d));
+  }
+}
+
+}  // namespace
+
+TEST_F(GlTest, Gm2dPhantomMatchesReference) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction2D tf = boundaryTf2d(v);
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction2D(tf);
+  for (RenderMode m : kGm2dModes) expectGm2dMatchesReference(v, tf, smallFrame(m, 21000), gl, stats.gradientMax, "phantom");
+  for (RenderMode m : kGm2dModes) {
+    RenderParams p = smallFrame(m, 21000);
+    p.clip.enabled = true;
+    p.clip.min = {0, 35, 0};
+    p.clip.max = {75, 69, 69};
+    p.clip.layer = 1.0;
+    p.jitter = true;
+    p.stepVoxels = 0.7;
+    p.camera.azimuthDeg = -60;
+    expectGm2dMatchesReference(v, tf, p, gl, stats.gradientMax, "phantom-clip");
+  }
+  // The gradient axis matters: the boundary widget changes the picture.
+  const Image with = gl.render(smallFrame(RenderMode::Gm2d, 0));
+  gl.setTransferFunction2D(io::fromTransferFunction1D(io::transferFunctionPreset("part-translucent"), v.info().minValue,
+                                                      v.info().maxValue));
+  EXPECT_GT(maxDifference(with, gl.render(smallFrame(RenderMode::Gm2d, 0))), 20);
+}
+
+TEST_F(GlTest, Gm2dSkippingDoesNotChangeTheImage) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats, 16);
+  gl.setTransferFunction2D(boundaryTf2d(v));
+  for (RenderMode m : kGm2dModes) {
+    RenderParams p = smallFrame(m, 0);
+    p.jitter = m == RenderMode::Gm2d;
+    const Image on = gl.render(p);
+    p.skipping = false;
+    const Image off = gl.render(p);
+    EXPECT_EQ(maxDifference(on, off), 0) << toString(m);
+  }
+  // Opaque only at high gradient magnitudes: skipping what activeBlocksGm leaves out changes nothing.
+  io::TransferFunction2D edges;
+  edges.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 96, {1, 1, 1, 0.3})};  // g > 5/8
+  gl.setTransferFunction2D(edges);
+  RenderParams p = smallFrame(RenderMode::Gm2dShaded, 0);
+  const Image on = gl.render(p);
+  EXPECT_GT(coverage(on), 0.05);
+  p.skipping = false;
+  EXPECT_EQ(maxDifference(on, gl.render(p)), 0);
+}
+
+// The engine (much air, large homogeneous parts): the 2D culling leaves out more blocks for a TF
+// at high gradients only than for the whole canvas, and the image does not change.
+TEST_F(GlTest, Gm2dCullingUsesTheGradientAxis) {
+  if (!std::ifstream(kEngine).good()) GTEST_SKIP() << "no " << kEngine;
+  const sparse::Volume v = engineVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats);
+  io::TransferFunction2D all, edges;
+  all.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 256, {1, 1, 1, 0.05})};
+  edges.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 192, {1, 1, 1, 0.3})};  // g > 1/4
+  gl.setTransferFunction2D(all);
+  gl.render(smallFrame(RenderMode::Gm2d, 0));
+  const auto allLeaves = gl.atlas().stats().activeLeaves;
+  gl.setTransferFunction2D(edges);
+  RenderParams p = smallFrame(RenderMode::Gm2d, 0);
+  const Image on = gl.render(p);
+  const auto edgeLeaves = gl.atlas().stats().activeLeaves;
+  std::printf("[ culling ] engine gm2d active leaves: whole canvas %lld, g > 1/4 only %lld\n",
+              static_cast<long long>(allLeaves), static_cast<long long>(edgeLeaves));
+  EXPECT_LT(edgeLeaves, allLeaves);
+  EXPECT_GT(coverage(on), 0.05);
+  p.skipping = false;
+  EXPECT_EQ(maxDifference(on, gl.render(p)), 0);
+}
+
+TEST_F(GlTest, Gm2dOfAConverted1dTfMatchesDvr) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats);
+  for (const char* preset : {"part", "part-translucent"}) {
+    expectConvertedMatchesDvr(v, gl, io::transferFunctionPreset(preset), smallFrame(RenderMode::Dvr, 0), preset);
+    RenderParams p = smallFrame(RenderMode::Dvr, 0);
+    p.clip.enabled = true;
+    p.clip.min = {0, 35, 0};
+    p.clip.max = {75, 69, 69};
+    p.clip.layer = 1.0;
+    p.jitter = true;
+    p.camera.azimuthDeg = -60;
+    expectConvertedMatchesDvr(v, gl, io::transferFunctionPreset(preset), p, (std::string(preset) + "-clip").c_str());
+  }
+  if (std::ifstream(kEngine).good()) {
+    const sparse::Volume e = engineVolume();
+    GlRaycaster ge(e, sparse::computeLeafStats(e));
+    expectConvertedMatchesDvr(e, ge, io::transferFunctionPreset("part-translucent"), smallFrame(RenderMode::Dvr, 0), "engine");
+  }
+}
+
+TEST_F(GlTest, Gm2dEngineMatchesReference) {
+  if (!std::ifstream(kEngine).good()) GTEST_SKIP() << "no " << kEngine;
+  const sparse::Volume v = engineVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  const io::TransferFunction2D tf = boundaryTf2d(v);
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction2D(tf);
+  for (RenderMode m : kGm2dModes) expectGm2dMatchesReference(v, tf, smallFrame(m, 100), gl, stats.gradientMax, "engine");
+  RenderParams p = smallFrame(RenderMode::Gm2dShaded, 100);
+  p.clip.enabled = true;
+  p.clip.min = {0, 0, 0};
+  p.clip.max = {255, 127, 127};
+  p.clip.layer = 2.0;
+  expectGm2dMatchesReference(v, tf, p, gl, stats.gradientMax, "engine-clip");
+}
+
 }  // namespace ctvdb::gpu

@@ -21,6 +21,7 @@
 #include "io/memory_source.h"
 #include "io/png_writer.h"
 #include "io/transfer_function_1d.h"
+#include "io/transfer_function_2d.h"
 #include "sparse/ingest.h"
 #include "sparse/leaf_stats.h"
 #include "tests/test_support.h"
@@ -365,4 +366,84 @@ TEST(ReferenceRaycaster, DISABLED_EngineTiming512) {
       if (mode == RenderMode::Iso) break;
     }
   }
+}
+
+// gm2d (density x gradient magnitude, thesis §3.3.2): a 1D TF converted with
+// fromTransferFunction1D renders as the 1D TF does in dvr (dvr-shaded): every LUT row is the 1D
+// function, so only the lookup's entry positions differ (bin centres against i / 255).
+TEST(ReferenceRaycaster, Gm2dOfAConverted1dTfMatchesDvr) {
+  struct Case {
+    const char* name;
+    sparse::Volume volume;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"blob", blob(48)});
+  cases.push_back({"sphere", sphere(40, 14)});
+  if (test::fileExists(kEngine)) cases.push_back({"engine", loadEngine()});
+  for (const Case& c : cases) {
+    const double g = gmax(c.volume);
+    const double vmin = c.volume.info().minValue, vmax = c.volume.info().maxValue;
+    for (const char* preset : {"part", "part-translucent"}) {
+      const io::TransferFunction1D tf = io::transferFunctionPreset(preset);
+      const io::TransferFunction2D tf2d = io::fromTransferFunction1D(tf, vmin, vmax);
+      for (int variant = 0; variant < 2; ++variant)
+        for (auto [m1, m2] : {std::pair{RenderMode::Dvr, RenderMode::Gm2d}, std::pair{RenderMode::DvrShaded, RenderMode::Gm2dShaded}}) {
+          SCOPED_TRACE(std::string(c.name) + " " + preset + " " + gpu::toString(m2) + (variant ? " clip+jitter" : ""));
+          RenderParams p = params(m1, 80, 72);
+          if (variant) {
+            const auto& d = c.volume.scan().dims;
+            p.clip.enabled = true;
+            p.clip.min = {0, 0, 0};
+            p.clip.max = {double(d[0] / 2), double(d[1] - 1), double(d[2] - 1)};
+            p.clip.layer = 1.5;
+            p.jitter = true;
+            p.stepVoxels = 0.7;
+            // Early termination at 0.98 is a threshold: the two tables differ by ~1e-3 in opacity
+            // near the TF's kinks (entries at i / 255 against bin centres), which can move the
+            // stop by a sample, up to (1 - 0.98) of the colour (measured: 4 grey levels on the
+            // blob's cut with "part"). Stopping only at full opacity keeps the comparison exact.
+            p.earlyTermination = 1.0;
+          }
+          const Image dvr = gpu::renderReference(c.volume, tf, g, p);
+          p.mode = m2;
+          const Image gm2d = gpu::renderReference(c.volume, tf2d, g, p);
+          EXPECT_GT(contentPixels(dvr), 80 * 72 / 20);
+          EXPECT_LE(gpu::maxDifference(dvr, gm2d), 1) << "PSNR " << gpu::psnr(dvr, gm2d);
+          std::printf("[ gm2d=dvr ] %-7s %-17s %-12s %s max diff %d, PSNR %.2f dB\n", c.name, preset, gpu::toString(m2),
+                      variant ? "clip+jitter" : "plain      ", gpu::maxDifference(dvr, gm2d), gpu::psnr(dvr, gm2d));
+        }
+    }
+  }
+}
+
+// The gradient axis classifies: opaque at every density but only for |g| >= gradientMax / 4, a
+// solid sphere shows as its boundary shell (a ring seen through the transparent inside), while
+// the same colour for the material's low gradients fills the disc's interior.
+TEST(ReferenceRaycaster, Gm2dClassifiesByGradientMagnitude) {
+  const sparse::Volume vol = sphere(40, 14);
+  const double g = gmax(vol);
+  // Canvas y from the top: gradient row r covers (255 - r, 256 - r]; rows >= 64 are y < 192.
+  io::TransferFunction2D high, low;
+  high.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 192, {0.9, 0.9, 0.9, 0.1})};
+  // The material's densities (t >= 0.5) at low gradients: the air (t = 0, g = 0) stays clear.
+  low.widgets = {io::Widget::make(io::WidgetKind::Solid, 128, 192, 128, 64, {0.9, 0.9, 0.9, 0.1})};
+  RenderParams p = params(RenderMode::Gm2d, 64, 64);
+  p.camera.distance = 1.4;
+  const Image shell = gpu::renderReference(vol, high, g, p);
+  const Image inside = gpu::renderReference(vol, low, g, p);
+  EXPECT_GT(contentPixels(shell), 64 * 64 / 10);
+  // Through the centre: the shell twice (thin), the low-gradient interior (and air) a long way.
+  EXPECT_GT(grey(inside, 32, 32), grey(shell, 32, 32) + 20);
+  // The shell's rim, tangent to the boundary, is brighter than its centre.
+  double rim = 0;
+  for (int x = 0; x < 32; ++x) rim = std::max(rim, grey(shell, x, 32));
+  EXPECT_GT(rim, grey(shell, 32, 32) + 20);
+  // Shaded: the same coverage, Phong-lit.
+  p.mode = RenderMode::Gm2dShaded;
+  const Image lit = gpu::renderReference(vol, high, g, p);
+  EXPECT_NEAR(contentPixels(lit), contentPixels(shell), 64 * 64 / 100);
+  EXPECT_GT(gpu::maxDifference(lit, shell), 10);
+  // No 2D TF (the 1D overload): nothing.
+  p.mode = RenderMode::Gm2d;
+  EXPECT_EQ(contentPixels(gpu::renderReference(vol, io::transferFunctionPreset("part"), g, p)), 0);
 }

@@ -1,5 +1,7 @@
 // ctvdb render SCAN --mode M --out IMG.png: one frame through the GL raycaster (headless EGL),
-// or through the CPU reference with --reference.
+// or through the CPU reference with --reference. --mode gm2d [--shaded] classifies by density and
+// gradient magnitude with the 2D transfer function of --tf2d (a .tf2d, or a .tf1d converted exactly;
+// without --tf2d: the 1D TF of --tf / --preset, converted).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -20,7 +22,8 @@ struct RenderCommandArgs {
   std::string mode = "dvr-shaded";
   std::vector<double> clip;
   double clipLayer = 0.0;
-  bool jitter = false, noSkipping = false, reference = false, dumpShader = false;
+  bool jitter = false, noSkipping = false, reference = false, dumpShader = false, shaded = false;
+  std::string tf2dPath;
   std::string out;
 };
 
@@ -41,8 +44,11 @@ void addRenderCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render one frame (GL raycaster, headless) into a PNG");
   addScanOptions(*cmd, *scan);
   addRenderOptions(*cmd, *render);
-  cmd->add_option("--mode", a->mode, "iso|dvr|dvr-shaded|gm-modulated (default dvr-shaded)")
-      ->check(CLI::IsMember({"iso", "dvr", "dvr-shaded", "gm-modulated"}));
+  cmd->add_option("--mode", a->mode, "iso|dvr|dvr-shaded|gm-modulated|gm2d|gm2d-shaded (default dvr-shaded)")
+      ->check(CLI::IsMember({"iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded"}));
+  cmd->add_flag("--shaded", a->shaded, "gm2d: Phong-shaded (the same as --mode gm2d-shaded)");
+  cmd->add_option("--tf2d", a->tf2dPath,
+                  "gm2d: 2D transfer function, density x gradient magnitude (.tf2d, or a .tf1d converted)");
   cmd->add_option("--clip", a->clip, "X0 Y0 Z0 X1 Y1 Z1: clip box in voxels (inclusive)")->expected(6)->allow_extra_args(false);
   cmd->add_option("--clip-layer", a->clipLayer, "Illuminated layer behind the clip faces, world units")
       ->check(CLI::NonNegativeNumber);
@@ -58,6 +64,12 @@ void addRenderCommand(CLI::App& app) {
     const sparse::ScanAnalysis analysis = sparse::analyzeScan(v, scanCache(*scan), &progress);
     gpu::RenderParams p = renderParams(*render, analysis);
     gpu::parseRenderMode(a->mode, &p.mode);
+    if (a->shaded) {
+      if (p.mode == gpu::RenderMode::Gm2d) p.mode = gpu::RenderMode::Gm2dShaded;
+      else if (p.mode != gpu::RenderMode::Gm2dShaded) throw CLI::ValidationError("--shaded", "only with --mode gm2d");
+    }
+    const bool gm2d = gpu::isGm2d(p.mode);
+    if (!a->tf2dPath.empty() && !gm2d) throw CLI::ValidationError("--tf2d", "only with --mode gm2d");
     p.jitter = a->jitter;
     p.skipping = !a->noSkipping;
     if (a->clip.size() == 6) {
@@ -68,16 +80,22 @@ void addRenderCommand(CLI::App& app) {
     }
     if (a->dumpShader) std::cout << gpu::composedShaderSource(p);
     if (a->out.empty()) return;
-    const io::TransferFunction1D tf = renderTransferFunction(*render);
+    const double vmin = v.info().minValue, vmax = v.info().maxValue;
+    const io::TransferFunction1D tf = gm2d && !a->tf2dPath.empty() ? io::TransferFunction1D{} : renderTransferFunction(*render);
+    io::TransferFunction2D tf2d;
+    if (gm2d)
+      tf2d = a->tf2dPath.empty() ? io::fromTransferFunction1D(tf, vmin, vmax)
+                                 : io::loadTransferFunction2D(a->tf2dPath, vmin, vmax);
     const auto t0 = std::chrono::steady_clock::now();
     gpu::Image image;
     std::string engine = "CPU reference";
     if (a->reference) {
-      image = gpu::renderReference(v, tf, analysis.stats.gradientMax, p);
+      image = gpu::renderReference(v, tf, tf2d, analysis.stats.gradientMax, p);
     } else {
       gpu::EglContext context;
       gpu::GlRaycaster gl(v, analysis.stats);
       gl.setTransferFunction(tf);
+      if (gm2d) gl.setTransferFunction2D(tf2d);
       image = gl.render(p);
       engine = context.description();
       const auto& s = gl.atlas().stats();
