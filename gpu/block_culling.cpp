@@ -5,12 +5,8 @@
 #include <limits>
 
 namespace ctvdb::gpu {
-namespace {
 
-// The value range of each block and its 26 neighbours (clamped at the scan's border), separably.
-void dilatedRange(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi) {
-  *lo = stats.minValue;
-  *hi = stats.maxValue;
+void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi) {
   const auto& n = stats.blocks;
   std::vector<float> tlo(lo->size()), thi(hi->size());
   const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
@@ -36,6 +32,16 @@ void dilatedRange(const sparse::LeafStats& stats, std::vector<float>* lo, std::v
     hi->swap(thi);
   }
 }
+
+namespace {
+
+// The value range of each block and its 26 neighbours.
+void dilatedRange(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi) {
+  *lo = stats.minValue;
+  *hi = stats.maxValue;
+  dilateOverNeighbours(stats, lo, hi);
+}
+
 
 double normalized(double v, double vmin, double vmax) {
   const double range = vmax - vmin;

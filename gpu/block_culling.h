@@ -26,6 +26,10 @@ class OpacitySat1D {
   std::vector<std::uint32_t> sum_;  // sum_[i] = entries < i with alpha > 0
 };
 
+// Per block, the min of `lo` and the max of `hi` over the block and its 26 neighbours (clamped at
+// the scan's border), in place; separable along each axis.
+void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi);
+
 // Per block (LeafStats order): 1 if active. vmin/vmax: the scan's value range.
 std::vector<std::uint8_t> activeBlocks(const sparse::LeafStats& stats, const OpacitySat1D& sat, double vmin, double vmax);
 std::vector<std::uint8_t> activeBlocksIso(const sparse::LeafStats& stats, double isoValue);

@@ -5,41 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gpu/block_culling.h"
 #include "sparse/histogram.h"
 
 namespace ctvdb::gpu {
-namespace {
-
-// Per block, the min of `lo` and the max of `hi` over the block and its 26 neighbours (clamped at
-// the scan's border), separably along each axis.
-void dilate(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi) {
-  const auto& n = stats.blocks;
-  std::vector<float> tlo(lo->size()), thi(hi->size());
-  const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
-  for (int a = 0; a < 3; ++a) {
-    for (std::int64_t bz = 0; bz < n[2]; ++bz)
-      for (std::int64_t by = 0; by < n[1]; ++by)
-        for (std::int64_t bx = 0; bx < n[0]; ++bx) {
-          const std::int64_t c[3] = {bx, by, bz};
-          const std::int64_t i = stats.index(bx, by, bz);
-          float l = (*lo)[i], h = (*hi)[i];
-          if (c[a] > 0) {
-            l = std::min(l, (*lo)[i - stride[a]]);
-            h = std::max(h, (*hi)[i - stride[a]]);
-          }
-          if (c[a] + 1 < n[a]) {
-            l = std::min(l, (*lo)[i + stride[a]]);
-            h = std::max(h, (*hi)[i + stride[a]]);
-          }
-          tlo[i] = l;
-          thi[i] = h;
-        }
-    lo->swap(tlo);
-    hi->swap(thi);
-  }
-}
-
-}  // namespace
 
 OpacitySat2D::OpacitySat2D(const std::vector<float>& alpha, int width, int height)
     : width_(width), height_(height) {
@@ -71,9 +40,9 @@ bool OpacitySat2D::anyVisible(int x0, int x1, int y0, int y1) const { return cou
 std::vector<std::uint8_t> activeBlocksGm(const sparse::LeafStats& stats, const OpacitySat2D& sat, double vmin,
                                          double vmax) {
   std::vector<float> lo = stats.minValue, hi = stats.maxValue;
-  dilate(stats, &lo, &hi);
+  dilateOverNeighbours(stats, &lo, &hi);
   std::vector<float> gZero(stats.maxGradient.size(), 0.0f), gHi = stats.maxGradient;
-  dilate(stats, &gZero, &gHi);
+  dilateOverNeighbours(stats, &gZero, &gHi);
   std::vector<std::uint8_t> active(lo.size(), 0);
   const float inf = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < lo.size(); ++i) {
