@@ -10,5 +10,6 @@ void addLhBench(CLI::App& bench);
 void addPoreAccuracyBench(CLI::App& bench);
 void addPoresBench(CLI::App& bench);
 void addRenderBench(CLI::App& bench);
+void addAccuracyBench(CLI::App& bench);
 
 }  // namespace ctvdb::bench

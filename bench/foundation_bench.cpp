@@ -137,6 +137,7 @@ void addBenchCommands(CLI::App& app) {
   addPoreAccuracyBench(*bench);
   addPoresBench(*bench);
   addRenderBench(*bench);
+  addAccuracyBench(*bench);
 }
 
 }  // namespace ctvdb::bench
