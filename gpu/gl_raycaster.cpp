@@ -59,8 +59,8 @@ GlRaycaster::GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& 
 
 GlRaycaster::~GlRaycaster() {
   glDeleteFramebuffers(1, &fbo_);
-  const GLuint textures[3] = {colour_, tfTexture_, tf2dTexture_};
-  glDeleteTextures(3, textures);
+  const GLuint textures[5] = {colour_, tfTexture_, tf2dTexture_, lhTexture_, sizeBinTexture_};
+  glDeleteTextures(5, textures);
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -78,17 +78,60 @@ void GlRaycaster::setTransferFunction2D(const io::TransferFunction2D& tf) {
   ++tf2dVersion_;
 }
 
+namespace {
+
+GLuint makeDense3D(GLenum internal, const std::array<std::int64_t, 3>& d, bool linear) {
+  GLint max3d = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
+  if (d[0] > max3d || d[1] > max3d || d[2] > max3d) throw std::runtime_error("the scan exceeds GL_MAX_3D_TEXTURE_SIZE");
+  GLuint tex = 0;
+  glCreateTextures(GL_TEXTURE_3D, 1, &tex);
+  glTextureStorage3D(tex, 1, internal, GLsizei(d[0]), GLsizei(d[1]), GLsizei(d[2]));
+  const GLint filter = linear ? GL_LINEAR : GL_NEAREST;
+  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, filter);
+  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, filter);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTextureParameteri(tex, wrap, GL_CLAMP_TO_EDGE);
+  return tex;
+}
+
+}  // namespace
+
+void GlRaycaster::setLhVolume(const LhPairVolume& lh) {
+  if (lh.dims != volume_.scan().dims) throw std::invalid_argument("the LH volume does not match the scan");
+  if (lhTexture_) glDeleteTextures(1, &lhTexture_);
+  lhTexture_ = makeDense3D(GL_RG32F, lh.dims, true);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(lh.dims[0]), GLsizei(lh.dims[1]), GLsizei(lh.dims[2]), GL_RG,
+                      GL_FLOAT, lh.values.data());
+}
+
+void GlRaycaster::setFeatureSize(const SizeBinVolume& bins) {
+  if (bins.dims != volume_.scan().dims) throw std::invalid_argument("the feature-size volume does not match the scan");
+  if (sizeBinTexture_) glDeleteTextures(1, &sizeBinTexture_);
+  sizeBinTexture_ = makeDense3D(GL_R8UI, bins.dims, false);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(sizeBinTexture_, 0, 0, 0, 0, GLsizei(bins.dims[0]), GLsizei(bins.dims[1]), GLsizei(bins.dims[2]),
+                      GL_RED_INTEGER, GL_UNSIGNED_BYTE, bins.bins.data());
+}
+
 void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
   const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
   const bool iso = params.mode == RenderMode::Iso;
   char isoKey[64];
   std::snprintf(isoKey, sizeof(isoKey), "iso:%.17g", params.isoValue);
   const bool gm2d = isGm2d(params.mode);
-  const std::string key = iso    ? std::string(isoKey)
+  // lh and fs: every leaf (the LH pair and the pores are not culled by density; the density
+  // bricks are needed for the gradient everywhere).
+  const bool all = isLh(params.mode) || isFs(params.mode);
+  const std::string key = all    ? std::string("all")
+                          : iso  ? std::string(isoKey)
                           : gm2d ? "tf2d:" + std::to_string(tf2dVersion_)
                                  : "tf:" + std::to_string(tfVersion_);
   if (key == activeKey_) return;
-  if (gm2d) {
+  if (all) {
+    atlas_->update(std::vector<std::uint8_t>(static_cast<std::size_t>(atlas_->leaves()[0]) * atlas_->leaves()[1] *
+                                                 atlas_->leaves()[2], 1));
+  } else if (gm2d) {
     atlas_->update(activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax));
   } else if (iso) {
     atlas_->update(activeBlocksIso(stats_, params.isoValue));
@@ -115,6 +158,8 @@ void GlRaycaster::resizeTarget(int width, int height) {
 }
 
 void GlRaycaster::draw(const RenderParams& params) {
+  if (isLh(params.mode) && !lhTexture_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
+  if (isFs(params.mode) && !sizeBinTexture_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
   updateActiveLeaves(params);
   const FrameGeometry g = frameGeometry(volume_.scan(), params);
   resizeTarget(g.width, g.height);
@@ -182,6 +227,7 @@ void GlRaycaster::draw(const RenderParams& params) {
   const double range = vmax > vmin ? vmax - vmin : 0.0;
   glUniform1f(loc("uDensityScale"), range > 0 ? float(texelScale * scale / range) : 0.0f);
   glUniform1f(loc("uDensityBias"), range > 0 ? float((-info.offset * scale - vmin) / range) : 0.0f);
+  glUniform2f(loc("uLhNormalize"), range > 0 ? float(1.0 / range) : 0.0f, range > 0 ? float(-vmin / range) : 0.0f);
   glUniform3f(loc("uGradientScale"), float(texelScale * scale / (2 * scan.spacing[0])),
               float(texelScale * scale / (2 * scan.spacing[1])), float(texelScale * scale / (2 * scan.spacing[2])));
   glUniform4f(loc("uLight"), float(params.light.ka), float(params.light.kd), float(params.light.ks),
@@ -199,6 +245,8 @@ void GlRaycaster::draw(const RenderParams& params) {
   glBindTextureUnit(2, tfTexture_);
   glBindTextureUnit(3, atlas_->occupancyTexture());
   glBindTextureUnit(4, tf2dTexture_);
+  if (isLh(params.mode)) glBindTextureUnit(5, lhTexture_);
+  if (isFs(params.mode)) glBindTextureUnit(6, sizeBinTexture_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, g.width, g.height);
   glDisable(GL_DEPTH_TEST);

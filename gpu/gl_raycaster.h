@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu/aux_volumes.h"
 #include "gpu/brick_atlas.h"
 #include "gpu/program_cache.h"
 #include "gpu/reference_raycaster.h"
@@ -32,7 +33,17 @@ class GlRaycaster {
   // see nothing. Uploaded as a 256 x 256 RGBA32F texture (GL_LINEAR, clamp to edge).
   void setTransferFunction2D(const io::TransferFunction2D& tf);
 
-  // Draws the frame into the framebuffer object (no read-back).
+  // The LH pair of the lh modes (thesis §3.4.2): one dense RG32F 3D texture of the values as read
+  // (not bricked; 8 bytes a voxel), GL_LINEAR, clamp to edge. The lh modes classify by the 2D TF.
+  void setLhVolume(const LhPairVolume& lh);
+  void setLhVolume(const sparse::LhVolume& lh) { setLhVolume(denseLhPair(lh)); }
+  // The feature-size bins of the fs modes (thesis §3.5.2): one dense R8UI 3D texture of
+  // FeatureSize::sizeBin per voxel, read nearest (texelFetch). Pores: the 2D TF; the rest: the 1D TF.
+  void setFeatureSize(const SizeBinVolume& bins);
+  void setFeatureSize(const sparse::FeatureSize& fs) { setFeatureSize(denseSizeBins(fs)); }
+
+  // Draws the frame into the framebuffer object (no read-back). The lh (fs) modes throw
+  // std::logic_error without an LH volume (feature size).
   void draw(const RenderParams& params);
   // Draws and reads back RGBA8, top row first.
   Image render(const RenderParams& params);
@@ -52,6 +63,7 @@ class GlRaycaster {
   std::vector<std::array<float, 4>> table_;
   std::vector<std::array<float, 4>> table2d_;  // 256 x 256, index gBin * 256 + dBin
   unsigned tf2dTexture_ = 0;
+  unsigned lhTexture_ = 0, sizeBinTexture_ = 0;  // lh / fs modes; 0: not set
   int tf2dVersion_ = 0;
   unsigned tfTexture_ = 0, fbo_ = 0, colour_ = 0, vao_ = 0;
   int targetWidth_ = 0, targetHeight_ = 0;

@@ -11,7 +11,8 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   const bool iso = mode == RenderMode::Iso;
   const bool gm2d = isGm2d(mode);
   const bool shading = isShaded(mode);  // gm-modulated and gm2d-shaded are Phong-shaded too
-  const bool gradient = shading || gm2d;  // gm2d classifies by the gradient magnitude
+  const bool lh = isLh(mode), fs = isFs(mode);
+  const bool gradient = shading || gm2d || lh || fs;  // gm2d classifies by |g|; lh and fs modulate by it
   const bool illuminatedClip = params.clip.enabled && params.clip.illuminated && shading;
   ShaderRecipe r;
   switch (mode) {
@@ -21,6 +22,10 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
     case RenderMode::GmModulated: r.defines.push_back("MODE_GM_MODULATED"); break;
     case RenderMode::Gm2d:
     case RenderMode::Gm2dShaded: r.defines.push_back("MODE_GM2D"); break;
+    case RenderMode::Lh:
+    case RenderMode::LhShaded: r.defines.push_back("MODE_LH"); break;
+    case RenderMode::Fs:
+    case RenderMode::FsShaded: r.defines.push_back("MODE_FS"); break;
   }
   r.defines.push_back("APRON " + std::to_string(BrickAtlas::kApron));
   if (iso) r.defines.push_back("ISO_REFINEMENT " + std::to_string(params.isoRefinement));
@@ -34,6 +39,8 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   r.units = {"ray_geometry.glsl", "volume_atlas.glsl"};
   if (params.skipping) r.units.push_back("occupancy_skip.glsl");
   if (gm2d) r.units.push_back("classify_2d_gm.glsl");
+  else if (lh) r.units.push_back("classify_2d_lh.glsl");
+  else if (fs) r.units.push_back("classify_fs.glsl");
   else if (!iso) r.units.push_back("classify_1d.glsl");
   if (gradient) r.units.push_back("gradient.glsl");
   if (shading) r.units.push_back("shade_phong.glsl");

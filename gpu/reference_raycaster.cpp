@@ -41,6 +41,16 @@
 //    with frac(x); density t as in 5, gradient g = clamp(|grad| / gradientMax, 0, 1) (0 when
 //    gradientMax <= 0). Then as dvr (gm2d) or dvr-shaded (gm2d-shaded, normal from the same
 //    gradient; in the illuminated clip layer the face's normal, the classification unchanged).
+// 12. lh / lh-shaded: the LH pair (gpu/aux_volumes.h, values as read) trilinear at the sample's
+//    index position exactly as the density (positions clamped to [-1, dims], voxel indices to the
+//    scan; GL: RG32F 3D texture, GL_LINEAR, clamp to edge, coordinate (p + 0.5) / dims), each value
+//    normalized as in 5; the 2D table as in 11 at (first, second). fs / fs-shaded: the size bin of
+//    voxel clamp(floor(p + 0.5), 0, dims - 1) per axis (GL: R8UI texelFetch); bins 1..254 take the
+//    2D table at (t, (bin + 0.5) / 256), i.e. exactly row `bin` blended along x only; bins 0 and 255
+//    the 1D table as in 5. Both: alpha = LUT alpha * min(1, |g| / gradientMax) (0 when
+//    gradientMax <= 0) BEFORE the opacity correction, g the density gradient; in the illuminated
+//    clip layer (shaded only) the factor is 1 and the normal the face's, as gm-modulated.
+//    Unshaded: colour = LUT rgb; shaded: Phong as dvr-shaded.
 #include "gpu/reference_raycaster.h"
 
 #include <tbb/blocked_range.h>
@@ -70,7 +80,44 @@ struct Frame {
   std::vector<std::array<float, 4>> lut2d;  // gm2d: 256 x 256, index gBin * 256 + dBin
   double vmin = 0, vmax = 0;
   Vec3 origin, invSpacing;
+  AuxVolumes aux;  // lh / fs modes
 };
+
+// The LH pair (as read) at index position q, trilinear like VolumeSampler::value.
+std::array<double, 2> lhAt(const LhPairVolume& lh, const std::array<double, 3>& q) {
+  std::int64_t idx[3][2];
+  double w[3];
+  for (int a = 0; a < 3; ++a) {
+    const double p = std::clamp(q[a], -1.0, static_cast<double>(lh.dims[a]));
+    const double fl = std::floor(p);
+    w[a] = p - fl;
+    const auto base = static_cast<std::int64_t>(fl);
+    for (int i = 0; i < 2; ++i) idx[a][i] = std::clamp<std::int64_t>(base + i, 0, lh.dims[a] - 1);
+  }
+  std::array<double, 2> r{0, 0};
+  for (int c = 0; c < 2; ++c) {
+    double v[2][2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k)
+          v[i][j][k] = lh.values[static_cast<std::size_t>((idx[2][k] * lh.dims[1] + idx[1][j]) * lh.dims[0] + idx[0][i]) * 2 + c];
+    double zr[2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) zr[i][j] = (1.0 - w[2]) * v[i][j][0] + w[2] * v[i][j][1];
+    r[c] = (1.0 - w[0]) * ((1.0 - w[1]) * zr[0][0] + w[1] * zr[0][1]) + w[0] * ((1.0 - w[1]) * zr[1][0] + w[1] * zr[1][1]);
+  }
+  return r;
+}
+
+// The size bin of the voxel nearest to index position q (halves up, clamped to the scan).
+int sizeBinAt(const SizeBinVolume& fs, const std::array<double, 3>& q) {
+  std::int64_t i[3];
+  for (int a = 0; a < 3; ++a) {
+    const double p = std::floor(std::clamp(q[a], -1.0, static_cast<double>(fs.dims[a])) + 0.5);
+    i[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(p), 0, fs.dims[a] - 1);
+  }
+  return fs.bins[static_cast<std::size_t>((i[2] * fs.dims[1] + i[1]) * fs.dims[0] + i[0])];
+}
 
 double normalizedDensity(const Frame& f, double v) {
   const double range = f.vmax - f.vmin;
@@ -209,6 +256,46 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
         A += w;
         if (A >= p.earlyTermination) break;
       }
+    } else if (isLh(p.mode) || isFs(p.mode)) {
+      const bool shaded = isShaded(p.mode);
+      const bool lhMode = isLh(p.mode);
+      for (std::int64_t k = 0;; ++k) {
+        const double t = t0 + (static_cast<double>(k) + j) * f.step;
+        if (!(t <= t1)) break;
+        const auto q = position(t);
+        std::array<double, 4> rgba{0, 0, 0, 0};
+        if (lhMode) {
+          if (!f.aux.lh) continue;
+          const auto v = lhAt(*f.aux.lh, q);
+          rgba = lookup2d(f, normalizedDensity(f, v[0]), normalizedDensity(f, v[1]));
+        } else {
+          const int bin = f.aux.sizeBins ? sizeBinAt(*f.aux.sizeBins, q) : 0;
+          const double tn = normalizedDensity(f, s.value(q));
+          rgba = bin >= 1 && bin <= 254 ? lookup2d(f, tn, (bin + 0.5) / 256.0) : lookup(f, tn);
+        }
+        double alpha = rgba[3];
+        if (!(alpha > 0)) continue;
+        std::array<double, 3> colour{rgba[0], rgba[1], rgba[2]};
+        if (shaded && inLayer(t)) {
+          colour = shade(rgba, faceNormal, dir, p.light);
+        } else {
+          const auto smp = s.sample(q);
+          const double m = smp.magnitude();
+          alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
+          if (!(alpha > 0)) continue;
+          if (shaded) {
+            double n[3];
+            if (m > 0)
+              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+          }
+        }
+        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
+        const double w = (1.0 - A) * a;
+        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
+        A += w;
+        if (A >= p.earlyTermination) break;
+      }
     } else {
       const bool shaded = isShaded(p.mode);
       const bool gm = p.mode == RenderMode::GmModulated;
@@ -248,7 +335,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
 }
 
 Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const io::TransferFunction2D* tf2d,
-                const RenderParams& p) {
+                const RenderParams& p, const AuxVolumes& aux) {
   const io::ScanInfo& scan = volume.scan();
   Frame f;
   f.g = frameGeometry(scan, p);
@@ -273,7 +360,11 @@ Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, 
   f.vmin = volume.info().minValue;
   f.vmax = volume.info().maxValue;
   f.lut = tf.lookupTable(f.vmin, f.vmax, 256);
-  if (isGm2d(p.mode)) {
+  f.aux = aux;
+  const auto& d = scan.dims;
+  if (aux.lh && aux.lh->dims != d) throw std::invalid_argument("the LH volume does not match the scan");
+  if (aux.sizeBins && aux.sizeBins->dims != d) throw std::invalid_argument("the feature-size volume does not match the scan");
+  if (isGm2d(p.mode) || isLh(p.mode) || isFs(p.mode)) {
     f.lut2d = tf2d ? tf2d->lookupTable()
                    : std::vector<std::array<float, 4>>(static_cast<std::size_t>(io::kTf2dSize) * io::kTf2dSize,
                                                        std::array<float, 4>{0, 0, 0, 0});
@@ -287,9 +378,9 @@ Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, 
 
 
 Image renderFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, const io::TransferFunction2D* tf2d,
-                  double gradientMax, const RenderParams& params) {
+                  double gradientMax, const RenderParams& params, const AuxVolumes& aux = {}) {
   if (params.width < 1 || params.height < 1) throw std::invalid_argument("image size must be positive");
-  const Frame frame = makeFrame(volume, tf, tf2d, params);
+  const Frame frame = makeFrame(volume, tf, tf2d, params, aux);
   Image image;
   image.width = params.width;
   image.height = params.height;
@@ -323,6 +414,12 @@ Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D
 Image renderReference(const sparse::Volume& volume, const io::TransferFunction2D& tf2d, double gradientMax,
                       const RenderParams& params) {
   return renderFrame(volume, io::TransferFunction1D{}, &tf2d, gradientMax, params);
+}
+
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf,
+                      const io::TransferFunction2D& tf2d, double gradientMax, const RenderParams& params,
+                      const AuxVolumes& aux) {
+  return renderFrame(volume, tf, &tf2d, gradientMax, params, aux);
 }
 
 double psnr(const Image& a, const Image& b) {

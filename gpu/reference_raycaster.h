@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "gpu/aux_volumes.h"
 #include "gpu/render_params.h"
 #include "io/transfer_function_1d.h"
 #include "io/transfer_function_2d.h"
@@ -28,6 +29,14 @@ Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D
 // Only the 2D transfer function (what the gm2d modes need; the other modes see an empty 1D TF).
 Image renderReference(const sparse::Volume& volume, const io::TransferFunction2D& tf2d, double gradientMax,
                       const RenderParams& params);
+
+// Every mode, the lh and fs modes included (thesis §3.4.2, §3.5.2): lh needs aux.lh (the LH pair,
+// gpu/aux_volumes.h) and classifies by tf2d; fs needs aux.sizeBins and classifies pores by tf2d,
+// the rest by tf. A missing volume: the mode sees nothing (all samples transparent for lh; for
+// fs every sample untagged).
+Image renderReference(const sparse::Volume& volume, const io::TransferFunction1D& tf,
+                      const io::TransferFunction2D& tf2d, double gradientMax, const RenderParams& params,
+                      const AuxVolumes& aux);
 
 // Peak signal-to-noise ratio over the RGB channels, in dB (infinity for equal images).
 double psnr(const Image& a, const Image& b);

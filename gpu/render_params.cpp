@@ -10,13 +10,18 @@ const char* toString(RenderMode mode) {
     case RenderMode::GmModulated: return "gm-modulated";
     case RenderMode::Gm2d: return "gm2d";
     case RenderMode::Gm2dShaded: return "gm2d-shaded";
+    case RenderMode::Lh: return "lh";
+    case RenderMode::LhShaded: return "lh-shaded";
+    case RenderMode::Fs: return "fs";
+    case RenderMode::FsShaded: return "fs-shaded";
   }
   return "?";
 }
 
 bool parseRenderMode(const std::string& name, RenderMode* mode) {
   for (RenderMode m : {RenderMode::Iso, RenderMode::Dvr, RenderMode::DvrShaded, RenderMode::GmModulated,
-                       RenderMode::Gm2d, RenderMode::Gm2dShaded})
+                       RenderMode::Gm2d, RenderMode::Gm2dShaded, RenderMode::Lh, RenderMode::LhShaded, RenderMode::Fs,
+                       RenderMode::FsShaded})
     if (name == toString(m)) {
       *mode = m;
       return true;

@@ -29,6 +29,16 @@
 //   [0.5/256, 255.5/256]). Unshaded (colour = LUT rgb) or, gm2d-shaded, Phong as dvr-shaded.
 //   gradientMax <= 0: the gradient coordinate is 0. The illuminated clip layer only replaces the
 //   shading normal; the classification always uses the sample's own gradient.
+// - lh / lh-shaded (thesis §3.4.2): each sample is classified by the 2D table (as gm2d) at
+//   (normalized first LH value, normalized second LH value), both normalized with the scan's
+//   value range like the density and clamped to [0,1]; the LH values are sampled trilinearly
+//   (indices clamped, like the density). Then GM modulation as gm-modulated (alpha *=
+//   min(1, |density gradient| / gradientMax)) and, lh-shaded, Phong from the density gradient.
+// - fs / fs-shaded (thesis §3.5.2): the feature-size volume is sampled NEAREST (the voxel of
+//   round(index position), halves up, clamped to the scan). A sample whose tag is a size (tag > 0,
+//   size bin 1..254) is classified by the 2D table at (normalized density, (sizeBin + 0.5) / 256),
+//   the size bin's row centre; untagged and too-big samples by the 1D TF. GM modulation applies to
+//   both; fs-shaded: Phong from the density gradient.
 // - iso: the first sample with v >= isoValue, refined by `isoRefinement` bisection steps between it
 //   and the previous sample; lit with Phong using the TF colour at isoValue (white without a TF),
 //   opaque.
@@ -43,14 +53,20 @@
 
 namespace ctvdb::gpu {
 
-enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated, Gm2d, Gm2dShaded };
-// "iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded"
+enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated, Gm2d, Gm2dShaded, Lh, LhShaded, Fs, FsShaded };
+// "iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded", "lh", "lh-shaded", "fs", "fs-shaded"
 const char* toString(RenderMode mode);
 bool parseRenderMode(const std::string& name, RenderMode* mode);
-// Phong-lit modes: everything but dvr and gm2d (iso included).
-inline bool isShaded(RenderMode mode) { return mode != RenderMode::Dvr && mode != RenderMode::Gm2d; }
+// Phong-lit modes: everything but dvr, gm2d, lh and fs (iso included).
+inline bool isShaded(RenderMode mode) {
+  return mode != RenderMode::Dvr && mode != RenderMode::Gm2d && mode != RenderMode::Lh && mode != RenderMode::Fs;
+}
 // The modes classified by the 2D (density x gradient magnitude) transfer function.
 inline bool isGm2d(RenderMode mode) { return mode == RenderMode::Gm2d || mode == RenderMode::Gm2dShaded; }
+// The LH modes (thesis §3.4.2): classified by the 2D TF at (first, second) LH value.
+inline bool isLh(RenderMode mode) { return mode == RenderMode::Lh || mode == RenderMode::LhShaded; }
+// The feature-size modes (thesis §3.5.2): pores by the 2D TF (density x size bin), the rest by the 1D TF.
+inline bool isFs(RenderMode mode) { return mode == RenderMode::Fs || mode == RenderMode::FsShaded; }
 
 struct Camera {
   double azimuthDeg = 35.0;

@@ -1,7 +1,7 @@
 // Single-pass raycasting (thesis §3.1): one ray per pixel through the (clipped) box, samples at
 // t0 + (k + j) * step while t <= t1. The mode and the features are #defines set by
 // gpu/raycast_program.cpp: MODE_ISO | MODE_DVR | MODE_DVR_SHADED | MODE_GM_MODULATED | MODE_GM2D
-// (with USE_SHADING: gm2d-shaded);
+// | MODE_LH | MODE_FS (with USE_SHADING: gm2d-shaded, lh-shaded, fs-shaded);
 // USE_GRADIENT, USE_SHADING, USE_SKIPPING, USE_CLIP_BOX, USE_ILLUMINATED_CLIP, USE_JITTER.
 // The details follow gpu/reference_raycaster.cpp's notes.
 uniform vec3 uOrigin, uSpacing;  // world position of voxel (0,0,0)'s centre; world units per voxel
@@ -100,6 +100,36 @@ void main() {
 #endif
         hasNormal = normalFromGradient(g, n);
       c.rgb = shadePhong(c.rgb, n, hasNormal, dir);
+#endif
+      compositeSample(acc, c.rgb, c.a);
+      if (acc.a >= uEarlyTermination) break;
+#elif defined(MODE_LH) || defined(MODE_FS)
+      // Classified by the LH pair or the feature size; then GM modulation by the density gradient
+      // (factor 1 in the illuminated clip layer, as gm-modulated).
+#ifdef MODE_LH
+      vec4 c = classifyLh(p);
+#else
+      vec4 c = classifyFs(texel, p);
+#endif
+      if (!(c.a > 0.0)) continue;
+      bool inLayer = false;
+      vec3 n = vec3(0.0);
+#ifdef USE_ILLUMINATED_CLIP
+      inLayer = clipFaceNormal(entryAxis, entrySign, t, t0, n);
+#endif
+      if (!inLayer) {
+        vec3 g = gradientAt(b, p);
+        c.a *= min(1.0, length(g) * uGradientMaxInv);
+        if (!(c.a > 0.0)) continue;
+#ifdef USE_SHADING
+        bool hasNormal = normalFromGradient(g, n);
+        c.rgb = shadePhong(c.rgb, n, hasNormal, dir);
+#endif
+      }
+#ifdef USE_SHADING
+      else {
+        c.rgb = shadePhong(c.rgb, n, true, dir);
+      }
 #endif
       compositeSample(acc, c.rgb, c.a);
       if (acc.a >= uEarlyTermination) break;

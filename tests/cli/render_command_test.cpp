@@ -141,4 +141,39 @@ TEST(RenderCommand, DumpsTheGm2dShader) {
   EXPECT_NE(s.out.find("unit: shade_phong.glsl"), std::string::npos);
 }
 
+// lh and fs: the LH volume / the feature size computed on the fly (their settings printed), the 2D TF
+// of --tf2d (required), reference and GL alike; fs takes the 1D TF of --preset for the rest.
+TEST(RenderCommand, LhAndFsGlMatchTheReference) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  ctvdb::io::TransferFunction2D tf;
+  tf.widgets = {ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Gauss, 0, 0, 256, 256, {0.9, 0.6, 0.3, 0.3})};
+  ctvdb::io::writeTransferFunction2D(dir.file("a.tf2d"), tf);
+  for (const char* mode : {"lh", "lh --shaded", "fs", "fs-shaded"}) {
+    const std::string common = scan + " --mode " + mode + " --tf2d " + dir.file("a.tf2d") +
+                               " --preset part-translucent --size 48 40 --camera 30 20 1.8";
+    const RunResult ref = runCtvdb("render " + common + " --reference --out " + dir.file("ref.png"));
+    ASSERT_EQ(ref.exitCode, 0) << ref.err;
+    const bool lh = std::string(mode).rfind("lh", 0) == 0;
+    EXPECT_NE(ref.err.find(lh ? "lh: homogeneity threshold" : "fs: pore threshold"), std::string::npos) << ref.err;
+    const RunResult gl = runCtvdb("render " + common + " --out " + dir.file("gl.png"));
+    if (gl.exitCode != 0 && gl.err.find("OpenGL 4.5 unavailable") != std::string::npos) GTEST_SKIP() << gl.err;
+    ASSERT_EQ(gl.exitCode, 0) << gl.err;
+    const auto a = ctvdb::io::readPng(dir.file("ref.png")), b = ctvdb::io::readPng(dir.file("gl.png"));
+    ASSERT_EQ(a.width, 48);
+    ASSERT_EQ(b.width, 48);
+    int lit = 0;
+    for (auto c : a.rgb) lit += c != 0;
+    EXPECT_GT(lit, 48 * 40 / 8) << mode;
+    EXPECT_GE(psnrRgb(a, b), 40.0) << mode;
+  }
+  // lh and fs need --tf2d.
+  EXPECT_NE(runCtvdb("render " + scan + " --mode lh --reference --out " + dir.file("x.png")).exitCode, 0);
+  EXPECT_NE(runCtvdb("render " + scan + " --mode fs --reference --out " + dir.file("x.png")).exitCode, 0);
+  const RunResult d = runCtvdb("render " + scan + " --mode fs --dump-shader");
+  ASSERT_EQ(d.exitCode, 0) << d.err;
+  EXPECT_NE(d.out.find("unit: classify_fs.glsl"), std::string::npos);
+  EXPECT_EQ(d.out.find("unit: shade_phong.glsl"), std::string::npos);
+}
+
 }  // namespace

@@ -1,7 +1,10 @@
 // ctvdb render SCAN --mode M --out IMG.png: one frame through the GL raycaster (headless EGL),
 // or through the CPU reference with --reference. --mode gm2d [--shaded] classifies by density and
 // gradient magnitude with the 2D transfer function of --tf2d (a .tf2d, or a .tf1d converted exactly;
-// without --tf2d: the 1D TF of --tf / --preset, converted).
+// without --tf2d: the 1D TF of --tf / --preset, converted). --mode lh [--shaded] computes the LH
+// volume (default LhOptions) and classifies by (first, second) with --tf2d (required); --mode fs
+// [--shaded] computes the feature size (derived pore settings) and classifies pores by --tf2d
+// (density x size bin, required) and the rest by the 1D TF of --tf / --preset (default "part").
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +14,9 @@
 #include "gpu/gl_raycaster.h"
 #include "gpu/reference_raycaster.h"
 #include "io/png_writer.h"
+#include "sparse/feature_size.h"
+#include "sparse/lh.h"
+#include "sparse/pore_defaults.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/render_options.h"
 #include "ui/cli/scan_options.h"
@@ -44,11 +50,14 @@ void addRenderCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render one frame (GL raycaster, headless) into a PNG");
   addScanOptions(*cmd, *scan);
   addRenderOptions(*cmd, *render);
-  cmd->add_option("--mode", a->mode, "iso|dvr|dvr-shaded|gm-modulated|gm2d|gm2d-shaded (default dvr-shaded)")
-      ->check(CLI::IsMember({"iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded"}));
-  cmd->add_flag("--shaded", a->shaded, "gm2d: Phong-shaded (the same as --mode gm2d-shaded)");
+  cmd->add_option("--mode", a->mode,
+                  "iso|dvr|dvr-shaded|gm-modulated|gm2d|gm2d-shaded|lh|lh-shaded|fs|fs-shaded (default dvr-shaded)")
+      ->check(CLI::IsMember({"iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded", "lh", "lh-shaded", "fs",
+                             "fs-shaded"}));
+  cmd->add_flag("--shaded", a->shaded, "gm2d, lh, fs: Phong-shaded (the same as --mode gm2d-shaded, lh-shaded, fs-shaded)");
   cmd->add_option("--tf2d", a->tf2dPath,
-                  "gm2d: 2D transfer function, density x gradient magnitude (.tf2d, or a .tf1d converted)");
+                  "gm2d: 2D transfer function, density x gradient magnitude (.tf2d, or a .tf1d converted); "
+                  "lh: first x second LH value; fs: density x feature-size bin (required for lh and fs)");
   cmd->add_option("--clip", a->clip, "X0 Y0 Z0 X1 Y1 Z1: clip box in voxels (inclusive)")->expected(6)->allow_extra_args(false);
   cmd->add_option("--clip-layer", a->clipLayer, "Illuminated layer behind the clip faces, world units")
       ->check(CLI::NonNegativeNumber);
@@ -66,10 +75,15 @@ void addRenderCommand(CLI::App& app) {
     gpu::parseRenderMode(a->mode, &p.mode);
     if (a->shaded) {
       if (p.mode == gpu::RenderMode::Gm2d) p.mode = gpu::RenderMode::Gm2dShaded;
-      else if (p.mode != gpu::RenderMode::Gm2dShaded) throw CLI::ValidationError("--shaded", "only with --mode gm2d");
+      else if (p.mode == gpu::RenderMode::Lh) p.mode = gpu::RenderMode::LhShaded;
+      else if (p.mode == gpu::RenderMode::Fs) p.mode = gpu::RenderMode::FsShaded;
+      else if (p.mode != gpu::RenderMode::Gm2dShaded && p.mode != gpu::RenderMode::LhShaded &&
+               p.mode != gpu::RenderMode::FsShaded)
+        throw CLI::ValidationError("--shaded", "only with --mode gm2d, lh or fs");
     }
-    const bool gm2d = gpu::isGm2d(p.mode);
-    if (!a->tf2dPath.empty() && !gm2d) throw CLI::ValidationError("--tf2d", "only with --mode gm2d");
+    const bool gm2d = gpu::isGm2d(p.mode), lh = gpu::isLh(p.mode), fs = gpu::isFs(p.mode);
+    if (!a->tf2dPath.empty() && !gm2d && !lh && !fs) throw CLI::ValidationError("--tf2d", "only with --mode gm2d, lh or fs");
+    if ((lh || fs) && a->tf2dPath.empty() && !a->dumpShader) throw CLI::RequiredError("--tf2d (with --mode lh / fs)");
     p.jitter = a->jitter;
     p.skipping = !a->noSkipping;
     if (a->clip.size() == 6) {
@@ -81,21 +95,47 @@ void addRenderCommand(CLI::App& app) {
     if (a->dumpShader) std::cout << gpu::composedShaderSource(p);
     if (a->out.empty()) return;
     const double vmin = v.info().minValue, vmax = v.info().maxValue;
-    const io::TransferFunction1D tf = gm2d && !a->tf2dPath.empty() ? io::TransferFunction1D{} : renderTransferFunction(*render);
+    const io::TransferFunction1D tf =
+        (gm2d && !a->tf2dPath.empty()) || lh ? io::TransferFunction1D{} : renderTransferFunction(*render);
     io::TransferFunction2D tf2d;
-    if (gm2d)
+    if (gm2d || lh || fs)
       tf2d = a->tf2dPath.empty() ? io::fromTransferFunction1D(tf, vmin, vmax)
                                  : io::loadTransferFunction2D(a->tf2dPath, vmin, vmax);
+    gpu::LhPairVolume lhPair;
+    gpu::SizeBinVolume sizeBins;
+    if (lh) {
+      const sparse::LhVolume lhVolume = sparse::computeLh(v, sparse::LhOptions{}, &progress, &analysis.histograms);
+      std::fprintf(stderr, "lh: homogeneity threshold %g (derived), step %g, max steps %d, %lld traced voxels\n",
+                   lhVolume.threshold(), lhVolume.stepSize(), lhVolume.maxSteps(),
+                   static_cast<long long>(lhVolume.tracedVoxels()));
+      lhPair = gpu::denseLhPair(lhVolume);
+    }
+    if (fs) {
+      const sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, v.scan().voxelCount());
+      std::fprintf(stderr, "fs: derived %s\n", s.explanation.c_str());
+      std::fprintf(stderr, "fs: pore threshold %.6g, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
+                   s.features.thresholds.empty() ? 0.0 : s.features.thresholds[0],
+                   static_cast<long long>(s.features.minSize), static_cast<long long>(s.features.maxSize),
+                   s.features.connectivity26 ? 26 : 6);
+      const sparse::FeatureSize featureSize = sparse::computeFeatureSize(v, analysis.stats, s.features, &progress);
+      std::fprintf(stderr, "fs: %zu regions\n", featureSize.regions().size());
+      sizeBins = gpu::denseSizeBins(featureSize);
+    }
+    gpu::AuxVolumes aux;
+    if (lh) aux.lh = &lhPair;
+    if (fs) aux.sizeBins = &sizeBins;
     const auto t0 = std::chrono::steady_clock::now();
     gpu::Image image;
     std::string engine = "CPU reference";
     if (a->reference) {
-      image = gpu::renderReference(v, tf, tf2d, analysis.stats.gradientMax, p);
+      image = gpu::renderReference(v, tf, tf2d, analysis.stats.gradientMax, p, aux);
     } else {
       gpu::EglContext context;
       gpu::GlRaycaster gl(v, analysis.stats);
       gl.setTransferFunction(tf);
-      if (gm2d) gl.setTransferFunction2D(tf2d);
+      if (gm2d || lh || fs) gl.setTransferFunction2D(tf2d);
+      if (lh) gl.setLhVolume(lhPair);
+      if (fs) gl.setFeatureSize(sizeBins);
       image = gl.render(p);
       engine = context.description();
       const auto& s = gl.atlas().stats();

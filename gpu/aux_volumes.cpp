@@ -1,0 +1,56 @@
+#include "gpu/aux_volumes.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <type_traits>
+
+#include "sparse/block_table.h"
+#include "sparse/lh_grid.h"
+
+namespace ctvdb::gpu {
+
+LhPairVolume denseLhPair(const sparse::LhVolume& lh) {
+  const auto& impl = lh.impl();
+  LhPairVolume out;
+  out.dims = impl.dims;
+  const auto& d = out.dims;
+  out.values.assign(static_cast<std::size_t>(d[0] * d[1] * d[2]) * 2, 0.0f);
+  const double offset = impl.offset, scale = impl.scale;
+  sparse::visitLhGrids(lh, [&](const auto& firstGrid, const auto& secondGrid) {
+    using TreeT = typename std::decay_t<decltype(firstGrid)>::TreeType;
+    const sparse::BlockTable<TreeT> a(firstGrid.tree(), d), b(secondGrid.tree(), d);
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, d[2]), [&](const auto& r) {
+      for (std::int64_t z = r.begin(); z != r.end(); ++z)
+        for (std::int64_t y = 0; y < d[1]; ++y)
+          for (std::int64_t x = 0; x < d[0]; ++x) {
+            const std::size_t i = static_cast<std::size_t>((z * d[1] + y) * d[0] + x) * 2;
+            const int lx = int(x & 7), ly = int(y & 7), lz = int(z & 7);
+            const double f = static_cast<double>(sparse::BlockTable<TreeT>::voxel(a.at(x >> 3, y >> 3, z >> 3), lx, ly, lz));
+            const double s = static_cast<double>(sparse::BlockTable<TreeT>::voxel(b.at(x >> 3, y >> 3, z >> 3), lx, ly, lz));
+            out.values[i] = static_cast<float>((f - offset) * scale);
+            out.values[i + 1] = static_cast<float>((s - offset) * scale);
+          }
+    });
+    return 0;
+  });
+  return out;
+}
+
+SizeBinVolume denseSizeBins(const sparse::FeatureSize& fs) {
+  SizeBinVolume out;
+  out.dims = fs.dims();
+  const auto& d = out.dims;
+  out.bins.assign(static_cast<std::size_t>(d[0] * d[1] * d[2]), 0);
+  const auto minSize = fs.options().minSize, maxSize = fs.options().maxSize;
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, d[2]), [&](const auto& r) {
+    for (std::int64_t z = r.begin(); z != r.end(); ++z)
+      for (std::int64_t y = 0; y < d[1]; ++y)
+        for (std::int64_t x = 0; x < d[0]; ++x)
+          out.bins[static_cast<std::size_t>((z * d[1] + y) * d[0] + x)] =
+              static_cast<std::uint8_t>(sparse::FeatureSize::sizeBin(fs.featureSize(x, y, z), minSize, maxSize));
+  });
+  return out;
+}
+
+}  // namespace ctvdb::gpu

@@ -1,0 +1,328 @@
+// The lh and fs render modes (thesis §3.4.2, §3.5.2): the composed shaders' units, the CPU
+// reference's fs semantics (pores by the 2D TF, the rest by the 1D TF), and the GL raycaster
+// against the reference (PSNR) on a small phantom with pores. The GL tests skip where no EGL /
+// GL 4.5 core context can be made.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "gpu/aux_volumes.h"
+#include "gpu/egl_context.h"
+#include "gpu/gl_raycaster.h"
+#include "gpu/reference_raycaster.h"
+#include "io/memory_source.h"
+#include "sparse/feature_size.h"
+#include "sparse/histogram.h"
+#include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/lh.h"
+#include "sparse/pore_defaults.h"
+
+namespace ctvdb::gpu {
+namespace {
+
+// A block of material in air with four spherical pores and a bore open to the outside, smooth
+// edges (about two voxels), anisotropic spacing, dims not multiples of a brick.
+sparse::Volume porousPhantom() {
+  io::ScanInfo info;
+  info.dims = {60, 56, 50};
+  info.type = io::VoxelType::UInt16;
+  info.spacing = {0.5, 0.5, 0.6};
+  info.origin = {-3.0, 2.0, 1.0};
+  std::vector<std::uint16_t> v(static_cast<std::size_t>(info.voxelCount()));
+  const double pores[4][4] = {{24, 24, 24, 5}, {40, 33, 20, 3.5}, {20, 37, 33, 4}, {39, 18, 31, 2.5}};
+  for (int z = 0; z < 50; ++z)
+    for (int y = 0; y < 56; ++y)
+      for (int x = 0; x < 60; ++x) {
+        const double dx = std::max(8.0 - x, x - 52.0), dy = std::max(8.0 - y, y - 48.0), dz = std::max(7.0 - z, z - 43.0);
+        double d = std::max(dx, std::max(dy, dz));
+        const double bore = 5.0 - std::hypot(x - 31.0, y - 28.0);
+        d = std::max(d, z > 28 ? bore : -1e9);
+        for (const auto& p : pores)
+          d = std::max(d, p[3] - std::sqrt((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2])));
+        const double inside = 0.5 - 0.5 * std::tanh(d / 1.2);
+        const double noise = 300.0 * std::sin(0.9 * x + 1.7 * y + 2.3 * z);
+        v[(static_cast<std::size_t>(z) * 56 + y) * 60 + x] =
+            static_cast<std::uint16_t>(std::clamp(2000.0 + 38000.0 * inside + noise * inside, 0.0, 65535.0));
+      }
+  io::MemorySource<std::uint16_t> source(info, std::move(v), "porous-phantom");
+  return sparse::ingest(source);
+}
+
+struct Scene {
+  sparse::Volume volume;
+  sparse::LeafStats stats;
+  LhPairVolume lh;
+  SizeBinVolume bins;
+  std::int64_t poreVoxels = 0;  // voxels with a size bin 1..254
+};
+
+const Scene& scene() {
+  static const Scene s = [] {
+    Scene r{porousPhantom(), {}, {}, {}, 0};
+    r.stats = sparse::computeLeafStats(r.volume);
+    const sparse::Histograms h = sparse::computeHistograms(r.volume, r.stats.gradientMax);
+    r.lh = denseLhPair(sparse::computeLh(r.volume, sparse::LhOptions{}, nullptr, &h));
+    const sparse::PoreSettings ps = sparse::derivePoreSettings(h, r.volume.scan().voxelCount());
+    r.bins = denseSizeBins(sparse::computeFeatureSize(r.volume, r.stats, ps.features));
+    for (auto b : r.bins.bins) r.poreVoxels += b >= 1 && b <= 254;
+    return r;
+  }();
+  return s;
+}
+
+// LH: the material side of a boundary (first high, second low) red, the air side (first low,
+// second high) blue, the homogeneous diagonal clear. Canvas y is from the top: second > 1/2 is
+// canvas y < 128.
+io::TransferFunction2D lhTf() {
+  io::TransferFunction2D tf;
+  tf.widgets = {io::Widget::make(io::WidgetKind::Gauss, 150, 150, 200, 200, {1.0, 0.3, 0.2, 0.6}),
+                io::Widget::make(io::WidgetKind::Gauss, -90, -90, 200, 200, {0.2, 0.4, 1.0, 0.4})};
+  return tf;
+}
+
+// fs: sizes in two colours (small pores green, larger ones orange), any density.
+io::TransferFunction2D fsTf() {
+  io::TransferFunction2D tf;
+  tf.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 256, {0.2, 1.0, 0.3, 0.5}),
+                io::Widget::make(io::WidgetKind::Peak, 0, 0, 256, 250, {1.0, 0.6, 0.1, 0.8})};
+  return tf;
+}
+
+// Clear below 0.9 (every pore voxel and every sample whose nearest voxel is a pore voxel is
+// darker), opaque grey material above.
+io::TransferFunction1D denseOnly() {
+  io::TransferFunction1D tf;
+  tf.points = {{0.0, {0.8, 0.8, 0.8, 0.0}}, {0.9, {0.8, 0.8, 0.8, 0.0}}, {0.97, {0.85, 0.8, 0.75, 0.9}},
+               {1.0, {0.9, 0.9, 0.9, 0.9}}};
+  return tf;
+}
+
+RenderParams frame(RenderMode mode) {
+  RenderParams p;
+  p.mode = mode;
+  p.width = p.height = 96;
+  return p;
+}
+
+double coverage(const Image& img) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4) n += img.rgba[i] || img.rgba[i + 1] || img.rgba[i + 2];
+  return double(n) / (img.rgba.size() / 4);
+}
+
+const RenderMode kLhFsModes[] = {RenderMode::Lh, RenderMode::LhShaded, RenderMode::Fs, RenderMode::FsShaded};
+
+TEST(LhFsModes, NamesAndShading) {
+  for (RenderMode m : kLhFsModes) {
+    RenderMode parsed = RenderMode::Iso;
+    EXPECT_TRUE(parseRenderMode(toString(m), &parsed));
+    EXPECT_EQ(parsed, m);
+  }
+  EXPECT_FALSE(isShaded(RenderMode::Lh));
+  EXPECT_TRUE(isShaded(RenderMode::LhShaded));
+  EXPECT_FALSE(isShaded(RenderMode::Fs));
+  EXPECT_TRUE(isShaded(RenderMode::FsShaded));
+  EXPECT_TRUE(isLh(RenderMode::LhShaded) && isFs(RenderMode::Fs) && !isLh(RenderMode::Gm2d) && !isFs(RenderMode::Dvr));
+}
+
+TEST(LhFsModes, ComposedShadersHoldTheirClassifyUnit) {
+  RenderParams p;
+  p.clip.enabled = true;
+  p.mode = RenderMode::Lh;
+  const std::string lh = composedShaderSource(p);
+  EXPECT_NE(lh.find("unit: classify_2d_lh.glsl"), std::string::npos);
+  EXPECT_NE(lh.find("unit: gradient.glsl"), std::string::npos);  // GM modulation
+  EXPECT_NE(lh.find("#define MODE_LH"), std::string::npos);
+  EXPECT_EQ(lh.find("unit: classify_1d.glsl"), std::string::npos);
+  EXPECT_EQ(lh.find("unit: classify_2d_gm.glsl"), std::string::npos);
+  EXPECT_EQ(lh.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_EQ(lh.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_EQ(lh.find("#define USE_SHADING"), std::string::npos);
+  EXPECT_EQ(lh.find("uLight"), std::string::npos);
+  p.mode = RenderMode::LhShaded;
+  const std::string lhShaded = composedShaderSource(p);
+  EXPECT_NE(lhShaded.find("unit: classify_2d_lh.glsl"), std::string::npos);
+  EXPECT_NE(lhShaded.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_NE(lhShaded.find("unit: clip_box.glsl"), std::string::npos);
+
+  p.mode = RenderMode::Fs;
+  const std::string fs = composedShaderSource(p);
+  EXPECT_NE(fs.find("unit: classify_fs.glsl"), std::string::npos);
+  EXPECT_NE(fs.find("unit: gradient.glsl"), std::string::npos);
+  EXPECT_NE(fs.find("#define MODE_FS"), std::string::npos);
+  EXPECT_EQ(fs.find("unit: classify_2d_lh.glsl"), std::string::npos);
+  EXPECT_EQ(fs.find("unit: shade_phong.glsl"), std::string::npos);
+  EXPECT_EQ(fs.find("unit: clip_box.glsl"), std::string::npos);
+  EXPECT_EQ(fs.find("#define USE_SHADING"), std::string::npos);
+  EXPECT_EQ(fs.find("uLight"), std::string::npos);
+  p.mode = RenderMode::FsShaded;
+  const std::string fsShaded = composedShaderSource(p);
+  EXPECT_NE(fsShaded.find("unit: classify_fs.glsl"), std::string::npos);
+  EXPECT_NE(fsShaded.find("unit: shade_phong.glsl"), std::string::npos);
+}
+
+TEST(LhFsReference, ThePhantomHasPoresAndBoundaries) {
+  const Scene& s = scene();
+  std::printf("[ scene ] %lld pore voxels of %lld\n", static_cast<long long>(s.poreVoxels),
+              static_cast<long long>(s.volume.scan().voxelCount()));
+  EXPECT_GT(s.poreVoxels, 300);
+  EXPECT_LT(s.poreVoxels, s.volume.scan().voxelCount() / 20);
+  std::int64_t moved = 0;
+  for (std::size_t i = 0; i < s.lh.values.size(); i += 2) moved += s.lh.values[i] != s.lh.values[i + 1];
+  EXPECT_GT(moved, 1000);
+}
+
+// A red 2D TF over the whole canvas and a transparent 1D TF: the pores, and only they, show.
+TEST(LhFsReference, FsShowsOnlyThePores) {
+  const Scene& s = scene();
+  io::TransferFunction2D red;
+  red.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 256, {1, 0, 0, 0.6})};
+  const io::TransferFunction1D clear;  // no points: transparent
+  AuxVolumes aux;
+  aux.sizeBins = &s.bins;
+  const Image img = renderReference(s.volume, clear, red, s.stats.gradientMax, frame(RenderMode::Fs), aux);
+  EXPECT_GT(coverage(img), 0.01);
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4) EXPECT_EQ(img.rgba[i + 1] | img.rgba[i + 2], 0) << i / 4;
+  // Without tagged voxels nothing shows.
+  SizeBinVolume none = s.bins;
+  std::fill(none.bins.begin(), none.bins.end(), std::uint8_t(0));
+  aux.sizeBins = &none;
+  EXPECT_EQ(coverage(renderReference(s.volume, clear, red, s.stats.gradientMax, frame(RenderMode::Fs), aux)), 0.0);
+}
+
+// A transparent 2D TF: the fs image is the 1D-only rendering (the pores are clear in the 1D TF).
+TEST(LhFsReference, FsWithAClear2dTfIsThe1dRendering) {
+  const Scene& s = scene();
+  const io::TransferFunction2D clear2d;
+  const io::TransferFunction1D tf = denseOnly();
+  AuxVolumes aux;
+  aux.sizeBins = &s.bins;
+  SizeBinVolume none = s.bins;
+  std::fill(none.bins.begin(), none.bins.end(), std::uint8_t(0));
+  AuxVolumes untagged;
+  untagged.sizeBins = &none;
+  for (RenderMode m : {RenderMode::Fs, RenderMode::FsShaded}) {
+    const Image fs = renderReference(s.volume, tf, clear2d, s.stats.gradientMax, frame(m), aux);
+    EXPECT_GT(coverage(fs), 0.05);
+    EXPECT_EQ(maxDifference(fs, renderReference(s.volume, tf, clear2d, s.stats.gradientMax, frame(m), untagged)), 0)
+        << toString(m);
+  }
+  // fs-shaded of untagged samples is gm-modulated.
+  const Image fs = renderReference(s.volume, tf, clear2d, s.stats.gradientMax, frame(RenderMode::FsShaded), aux);
+  EXPECT_EQ(maxDifference(fs, renderReference(s.volume, tf, s.stats.gradientMax, frame(RenderMode::GmModulated))), 0);
+}
+
+class LhFsGlTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    try {
+      context_ = std::make_unique<EglContext>();
+    } catch (const GlUnavailable& e) {
+      skipReason_ = e.what();
+    }
+  }
+  static void TearDownTestSuite() { context_.reset(); }
+  void SetUp() override {
+    if (!context_) GTEST_SKIP() << skipReason_;
+    context_->makeCurrent();
+  }
+  static std::unique_ptr<EglContext> context_;
+  static std::string skipReason_;
+};
+std::unique_ptr<EglContext> LhFsGlTest::context_;
+std::string LhFsGlTest::skipReason_;
+
+void expectMatches(GlRaycaster& gl, const io::TransferFunction1D& tf, const io::TransferFunction2D& tf2d,
+                   const RenderParams& p, const char* what) {
+  const Scene& s = scene();
+  AuxVolumes aux;
+  aux.lh = &s.lh;
+  aux.sizeBins = &s.bins;
+  const Image ref = renderReference(s.volume, tf, tf2d, s.stats.gradientMax, p, aux);
+  const Image img = gl.render(p);
+  const double db = psnr(ref, img);
+  EXPECT_GT(coverage(ref), 0.02) << what << " " << toString(p.mode) << ": the frame shows (almost) nothing";
+  EXPECT_GE(db, 40.0) << what << " " << toString(p.mode) << ": PSNR " << db << " dB, max diff " << maxDifference(ref, img);
+  std::printf("[ psnr ] %-10s %-10s %6.2f dB (max diff %d, coverage %.2f)\n", what, toString(p.mode), db,
+              maxDifference(ref, img), coverage(ref));
+}
+
+TEST_F(LhFsGlTest, LhAndFsMatchReference) {
+  const Scene& s = scene();
+  GlRaycaster gl(s.volume, s.stats);
+  gl.setLhVolume(s.lh);
+  gl.setFeatureSize(s.bins);
+  const io::TransferFunction1D part = io::transferFunctionPreset("part-translucent");
+  gl.setTransferFunction(part);
+  for (RenderMode m : {RenderMode::Lh, RenderMode::LhShaded}) {
+    gl.setTransferFunction2D(lhTf());
+    expectMatches(gl, part, lhTf(), frame(m), "phantom");
+  }
+  for (RenderMode m : {RenderMode::Fs, RenderMode::FsShaded}) {
+    gl.setTransferFunction2D(fsTf());
+    expectMatches(gl, part, fsTf(), frame(m), "phantom");
+  }
+  // Clipped (illuminated layer in the shaded modes), jittered, a finer step.
+  for (RenderMode m : kLhFsModes) {
+    RenderParams p = frame(m);
+    p.clip.enabled = true;
+    p.clip.min = {0, 24, 0};
+    p.clip.max = {59, 55, 49};
+    p.clip.layer = 1.0;
+    p.jitter = true;
+    p.stepVoxels = 0.7;
+    p.camera.azimuthDeg = -60;
+    const io::TransferFunction2D tf2d = isLh(m) ? lhTf() : fsTf();
+    gl.setTransferFunction2D(tf2d);
+    expectMatches(gl, part, tf2d, p, "clip");
+  }
+}
+
+TEST_F(LhFsGlTest, FsShowsOnlyThePoresAndAClear2dTfIsThe1dRendering) {
+  const Scene& s = scene();
+  GlRaycaster gl(s.volume, s.stats);
+  gl.setFeatureSize(s.bins);
+  io::TransferFunction2D red;
+  red.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 256, {1, 0, 0, 0.6})};
+  gl.setTransferFunction(io::TransferFunction1D{});
+  gl.setTransferFunction2D(red);
+  const Image pores = gl.render(frame(RenderMode::Fs));
+  EXPECT_GT(coverage(pores), 0.01);
+  int notRed = 0;
+  for (std::size_t i = 0; i < pores.rgba.size(); i += 4) notRed += (pores.rgba[i + 1] | pores.rgba[i + 2]) != 0;
+  EXPECT_EQ(notRed, 0);
+  SizeBinVolume none = s.bins;
+  std::fill(none.bins.begin(), none.bins.end(), std::uint8_t(0));
+  gl.setFeatureSize(none);
+  EXPECT_EQ(coverage(gl.render(frame(RenderMode::Fs))), 0.0);
+
+  // A clear 2D TF: the same image as with no pores tagged (the 1D-only rendering), and for
+  // fs-shaded close to gm-modulated with the same 1D TF.
+  gl.setTransferFunction(denseOnly());
+  gl.setTransferFunction2D(io::TransferFunction2D{});
+  for (RenderMode m : {RenderMode::Fs, RenderMode::FsShaded}) {
+    gl.setFeatureSize(none);
+    const Image only1d = gl.render(frame(m));
+    gl.setFeatureSize(s.bins);
+    const Image fs = gl.render(frame(m));
+    EXPECT_GT(coverage(fs), 0.05);
+    EXPECT_EQ(maxDifference(fs, only1d), 0) << toString(m);
+  }
+  const double db = psnr(gl.render(frame(RenderMode::FsShaded)), gl.render(frame(RenderMode::GmModulated)));
+  std::printf("[ psnr ] fs-shaded (clear 2D TF) vs gm-modulated: %.2f dB\n", db);
+  EXPECT_GE(db, 50.0);
+}
+
+TEST_F(LhFsGlTest, ModesWithoutTheirVolumeThrow) {
+  const Scene& s = scene();
+  GlRaycaster gl(s.volume, s.stats);
+  EXPECT_THROW(gl.render(frame(RenderMode::Lh)), std::logic_error);
+  EXPECT_THROW(gl.render(frame(RenderMode::FsShaded)), std::logic_error);
+}
+
+}  // namespace
+}  // namespace ctvdb::gpu
