@@ -193,6 +193,21 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
       return q;
     };
     const double sv = p.stepVoxels;
+    // Phong with the normalised negative gradient; a zero gradient gives the ambient term only.
+    const auto shadeByGradient = [&](const std::array<double, 4>& rgba, const auto& smp, double m) {
+      double n[3];
+      if (m > 0)
+        for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+      return shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+    };
+    // Opacity-corrected front-to-back compositing; true when the ray may terminate early.
+    const auto composite = [&](double alpha, const std::array<double, 3>& colour) {
+      const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
+      const double w = (1.0 - A) * a;
+      for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
+      A += w;
+      return A >= p.earlyTermination;
+    };
 
     if (p.mode == RenderMode::Iso) {
       double prev = 0;
@@ -215,10 +230,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
           } else {
             const auto smp = s.sample(position(b));
             const double m = smp.magnitude();
-            double n[3];
-            if (m > 0)
-              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
-            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+            colour = shadeByGradient(rgba, smp, m);
           }
           for (int c = 0; c < 3; ++c) C[c] = colour[c];
           A = 1.0;
@@ -244,17 +256,10 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
           if (inLayer(t)) {
             colour = shade(rgba, faceNormal, dir, p.light);
           } else {
-            double n[3];
-            if (m > 0)
-              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
-            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+            colour = shadeByGradient(rgba, smp, m);
           }
         }
-        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
-        const double w = (1.0 - A) * a;
-        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
-        A += w;
-        if (A >= p.earlyTermination) break;
+        if (composite(alpha, colour)) break;
       }
     } else if (isLh(p.mode) || isFs(p.mode)) {
       const bool shaded = isShaded(p.mode);
@@ -284,17 +289,10 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
           alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
           if (!(alpha > 0)) continue;
           if (shaded) {
-            double n[3];
-            if (m > 0)
-              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
-            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+            colour = shadeByGradient(rgba, smp, m);
           }
         }
-        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
-        const double w = (1.0 - A) * a;
-        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
-        A += w;
-        if (A >= p.earlyTermination) break;
+        if (composite(alpha, colour)) break;
       }
     } else {
       const bool shaded = isShaded(p.mode);
@@ -315,17 +313,10 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
             const double m = smp.magnitude();
             if (gm) alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
             if (!(alpha > 0)) continue;
-            double n[3];
-            if (m > 0)
-              for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
-            colour = shade(rgba, m > 0 ? n : nullptr, dir, p.light);
+            colour = shadeByGradient(rgba, smp, m);
           }
         }
-        const double a = alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - alpha, sv);
-        const double w = (1.0 - A) * a;
-        for (int c = 0; c < 3; ++c) C[c] += w * colour[c];
-        A += w;
-        if (A >= p.earlyTermination) break;
+        if (composite(alpha, colour)) break;
       }
     }
   }
