@@ -3,6 +3,8 @@
 // GL 4.5 core context can be made.
 #include <gtest/gtest.h>
 
+#include "tests/gpu/gl_test_fixture.h"
+
 #include "sparse/histogram.h"
 #include "sparse/material_levels.h"
 
@@ -73,25 +75,7 @@ sparse::Volume engineVolume() {
   return sparse::loadScan(kEngine, o);
 }
 
-class GlTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    try {
-      context_ = std::make_unique<EglContext>();
-    } catch (const GlUnavailable& e) {
-      skipReason_ = e.what();
-    }
-  }
-  static void TearDownTestSuite() { context_.reset(); }
-  void SetUp() override {
-    if (!context_) GTEST_SKIP() << skipReason_;
-    context_->makeCurrent();
-  }
-  static std::unique_ptr<EglContext> context_;
-  static std::string skipReason_;
-};
-std::unique_ptr<EglContext> GlTest::context_;
-std::string GlTest::skipReason_;
+using GlTest = GlContextTest;
 
 RenderParams smallFrame(RenderMode mode, double iso) {
   RenderParams p;

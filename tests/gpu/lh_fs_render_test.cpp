@@ -4,6 +4,8 @@
 // GL 4.5 core context can be made.
 #include <gtest/gtest.h>
 
+#include "tests/gpu/gl_test_fixture.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -216,25 +218,7 @@ TEST(LhFsReference, FsWithAClear2dTfIsThe1dRendering) {
   EXPECT_EQ(maxDifference(fs, renderReference(s.volume, tf, s.stats.gradientMax, frame(RenderMode::GmModulated))), 0);
 }
 
-class LhFsGlTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    try {
-      context_ = std::make_unique<EglContext>();
-    } catch (const GlUnavailable& e) {
-      skipReason_ = e.what();
-    }
-  }
-  static void TearDownTestSuite() { context_.reset(); }
-  void SetUp() override {
-    if (!context_) GTEST_SKIP() << skipReason_;
-    context_->makeCurrent();
-  }
-  static std::unique_ptr<EglContext> context_;
-  static std::string skipReason_;
-};
-std::unique_ptr<EglContext> LhFsGlTest::context_;
-std::string LhFsGlTest::skipReason_;
+using LhFsGlTest = GlContextTest;
 
 void expectMatches(GlRaycaster& gl, const io::TransferFunction1D& tf, const io::TransferFunction2D& tf2d,
                    const RenderParams& p, const char* what) {
