@@ -56,6 +56,18 @@ list(REMOVE_ITEM CTVDB_CLI_SOURCES ${PROJECT_SOURCE_DIR}/ui/cli/main.cpp)
 add_library(ctvdb_cli STATIC ${CTVDB_CLI_SOURCES})
 target_link_libraries(ctvdb_cli PUBLIC ctvdb_gpu ctvdb_sparse CLI11::CLI11)
 
+# ui/panel: the viewer's interaction model (TF canvases, snapping, hotkeys, camera, input
+# scripts, sessions). Plain C++: no ImGui, no GL, so its tests run anywhere.
+file(GLOB CTVDB_PANEL_SOURCES CONFIGURE_DEPENDS ui/panel/*.cpp)
+add_library(ctvdb_panel STATIC ${CTVDB_PANEL_SOURCES} ui/panel/panel_library.cpp)
+target_link_libraries(ctvdb_panel PUBLIC ctvdb_io)
+
+# ui/viewer: the Dear ImGui desktop viewer (`ctvdb view`), on GLFW and the gpu/ renderer.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+file(GLOB CTVDB_VIEWER_SOURCES CONFIGURE_DEPENDS ui/viewer/*.cpp)
+add_library(ctvdb_viewer STATIC ${CTVDB_VIEWER_SOURCES} ui/viewer/viewer_library.cpp)
+target_link_libraries(ctvdb_viewer PUBLIC ctvdb_panel ctvdb_gpu ctvdb_cli PkgConfig::IMGUI)
+
 # bench/: benchmarks, run through `ctvdb bench`.
 file(GLOB CTVDB_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 add_library(ctvdb_bench STATIC ${CTVDB_BENCH_SOURCES})
@@ -64,7 +76,7 @@ target_link_libraries(ctvdb_bench PUBLIC ctvdb_cli)
 add_executable(ctvdb ui/cli/main.cpp)
 # TBB's scalable allocator replaces malloc: ingest allocates millions of leaf buffers from
 # several threads, which glibc malloc serialises.
-target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_cli TBB::tbb TBB::tbbmalloc_proxy)
+target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_viewer ctvdb_cli TBB::tbb TBB::tbbmalloc_proxy)
 
 if(CTVDB_BUILD_TESTS)
   enable_testing()
@@ -87,6 +99,13 @@ if(CTVDB_BUILD_TESTS)
   target_link_libraries(ctvdb_gpu_tests PRIVATE ctvdb_gpu GTest::gtest_main)
   target_compile_definitions(ctvdb_gpu_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   gtest_discover_tests(ctvdb_gpu_tests DISCOVERY_TIMEOUT 60)
+
+  file(GLOB CTVDB_UI_TESTS CONFIGURE_DEPENDS tests/ui/*_test.cpp)
+  if(CTVDB_UI_TESTS)
+    add_executable(ctvdb_ui_tests ${CTVDB_UI_TESTS} tests/test_support.cpp)
+    target_link_libraries(ctvdb_ui_tests PRIVATE ctvdb_panel GTest::gtest_main)
+    gtest_discover_tests(ctvdb_ui_tests DISCOVERY_TIMEOUT 60)
+  endif()
 
   file(GLOB CTVDB_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
   add_executable(ctvdb_cli_tests ${CTVDB_CLI_TESTS} tests/test_support.cpp tests/cli/cli_support.cpp)
