@@ -48,7 +48,9 @@ find_package(glfw3 3.3 REQUIRED)
 file(GLOB CTVDB_GPU_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
 add_library(ctvdb_gpu STATIC ${CTVDB_GPU_SOURCES})
 target_link_libraries(ctvdb_gpu PUBLIC ctvdb_sparse OpenGL::OpenGL OpenGL::EGL glfw PRIVATE OpenVDB::openvdb)
-target_compile_definitions(ctvdb_gpu PUBLIC CTVDB_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+# Only the files that use it see the source path, so ccache hits across checkouts elsewhere.
+set_source_files_properties(gpu/shader_composer.cpp bench/render_bench.cpp PROPERTIES
+                            COMPILE_DEFINITIONS CTVDB_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
 
 # ui/cli: the command line's subcommands (and later the viewer in ui/).
 file(GLOB CTVDB_CLI_SOURCES CONFIGURE_DEPENDS ui/cli/*.cpp)
