@@ -1,0 +1,34 @@
+// Levels of detail for the GPU brick cache (issue 7): when the active bricks do not fit the atlas
+// budget, coarser levels stand in for them. Level 0 is the scan; level L + 1 is level L
+// downsampled 2x per axis: dims ceil(d / 2), each voxel the mean of the (up to 2 x 2 x 2) voxels
+// of the finer level it covers, in the finer level's stored units (rounded to nearest for the
+// integer types), spacing doubled, origin at the centre of the voxels it covers. The coarse level
+// is built slab by slab through sparse::ingest, so it is never held densely, and it keeps the
+// finer level's storage type (so the same texel scale and offset apply). Parallel; the result
+// does not depend on the thread count.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "io/progress.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::sparse {
+
+// The next coarser level of `finer`. Throws io::Cancelled when the interrupter asks.
+Volume buildLodLevel(const Volume& finer, io::Interrupter* progress = nullptr);
+
+// The dims of level `level` of a scan of `dims` (ceil(d / 2^level) per axis).
+std::array<std::int64_t, 3> lodDims(const std::array<std::int64_t, 3>& dims, int level);
+
+// What the levels of a scan are, for `ctvdb info`: dims and the bricks of brickVoxels^3 that cover
+// each, from level 0 down to the first level one brick covers.
+struct LodLevelInfo {
+  int level = 0;
+  std::array<std::int64_t, 3> dims{0, 0, 0};
+  std::int64_t bricks = 0;
+};
+std::vector<LodLevelInfo> lodLevels(const std::array<std::int64_t, 3>& dims, int brickVoxels = 32);
+
+}  // namespace ctvdb::sparse
