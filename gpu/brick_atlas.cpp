@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "sparse/block_table.h"
+#include "sparse/lod_level.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::gpu {
@@ -73,21 +75,45 @@ void fillBricks(const sparse::BlockTable<TreeT>& table, const std::vector<std::i
 
 }  // namespace
 
+int BrickAtlasStats::finestLevel() const {
+  for (std::size_t l = 0; l < bricksAtLevel.size(); ++l)
+    if (bricksAtLevel[l] > 0) return static_cast<int>(l);
+  return -1;
+}
+
+int BrickAtlasStats::coarsestLevel() const {
+  for (std::size_t l = bricksAtLevel.size(); l-- > 0;)
+    if (bricksAtLevel[l] > 0) return static_cast<int>(l);
+  return -1;
+}
+
 BrickAtlas::BrickAtlas(const sparse::Volume& volume, int brickVoxels) : volume_(volume), brickVoxels_(brickVoxels) {
   if (brickVoxels < 8 || brickVoxels % 8 != 0) throw std::invalid_argument("brick size must be a multiple of 8 voxels");
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   if (slotStride() > max3d) throw std::invalid_argument("brick larger than GL_MAX_3D_TEXTURE_SIZE");
+  levels_.push_back(volume);
   const auto& dims = volume.scan().dims;
   for (int a = 0; a < 3; ++a) {
     leaves_[a] = static_cast<int>((dims[a] + 7) / 8);
     bricks_[a] = static_cast<int>((dims[a] + brickVoxels - 1) / brickVoxels);
   }
   const std::int64_t brickCount = std::int64_t(bricks_[0]) * bricks_[1] * bricks_[2];
-  slotOfBrick_.assign(brickCount, -1);
+  // Keys: every brick of every level down to the level of one brick.
+  std::int64_t next = 0;
+  for (int l = 0;; ++l) {
+    keyOffset_.push_back(next);
+    const auto b = levelBricks(l);
+    next += b[0] * b[1] * b[2];
+    if (b[0] == 1 && b[1] == 1 && b[2] == 1) break;
+  }
+  keyOffset_.push_back(next);
+  slotOfKey_.assign(next, -1);
   active_.assign(brickCount, 0);
+  levelOfBrick_.assign(brickCount, -1);
   pageTable_ = makeTexture3D(GL_RGBA8UI, bricks_[0], bricks_[1], bricks_[2], false);
   occupancy_ = makeTexture3D(GL_R8UI, leaves_[0], leaves_[1], leaves_[2], false);
+  stats_.slotBytes = std::int64_t(slotStride()) * slotStride() * slotStride() * texelFormat(volume.info().storage).bytes;
 }
 
 BrickAtlas::~BrickAtlas() {
@@ -113,30 +139,143 @@ std::array<int, 3> BrickAtlas::slotCoords(std::int64_t slot) const {
           static_cast<int>(slot / (std::int64_t(slots_[0]) * slots_[1]))};
 }
 
-// A near-cubic grid of at least `wanted` slots within GL_MAX_3D_TEXTURE_SIZE. Drops what was resident.
-void BrickAtlas::allocate(std::int64_t wanted) {
+std::array<std::int64_t, 3> BrickAtlas::levelBricks(int l) const {
+  const auto d = sparse::lodDims(volume_.scan().dims, l);
+  return {(d[0] + brickVoxels_ - 1) / brickVoxels_, (d[1] + brickVoxels_ - 1) / brickVoxels_,
+          (d[2] + brickVoxels_ - 1) / brickVoxels_};
+}
+
+std::int64_t BrickAtlas::coarseBrick(int l, std::int64_t b) const {
+  const std::int64_t bx = b % bricks_[0], by = (b / bricks_[0]) % bricks_[1], bz = b / (std::int64_t(bricks_[0]) * bricks_[1]);
+  const auto n = levelBricks(l);
+  return ((bz >> l) * n[1] + (by >> l)) * n[0] + (bx >> l);
+}
+
+std::int64_t BrickAtlas::key(int l, std::int64_t coarse) const { return keyOffset_[l] + coarse; }
+
+void BrickAtlas::setBudget(std::int64_t bytes) { budget_ = std::max<std::int64_t>(0, bytes); }
+
+void BrickAtlas::setLevels(std::vector<sparse::Volume> coarser) {
+  levels_.resize(1);
+  for (auto& v : coarser) {
+    if (v.scan().dims != sparse::lodDims(volume_.scan().dims, levelsBuilt()) || v.info().storage != volume_.info().storage)
+      throw std::invalid_argument("a level of detail does not match the scan");
+    levels_.push_back(std::move(v));
+  }
+}
+
+const sparse::Volume& BrickAtlas::level(int l) {
+  while (levelsBuilt() <= l) levels_.push_back(sparse::buildLodLevel(levels_.back()));
+  return levels_[l];
+}
+
+namespace {
+int slotsPerAxis(int stride) {
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
-  const int perAxis = std::min(255, max3d / slotStride());
+  return std::max(1, std::min(255, max3d / stride));
+}
+}  // namespace
+
+std::int64_t BrickAtlas::maxSlots() const {
+  const std::int64_t perAxis = slotsPerAxis(slotStride());
+  std::int64_t cap = perAxis * perAxis * perAxis;
+  if (budget_ > 0) cap = std::min(cap, std::max<std::int64_t>(1, budget_ / stats_.slotBytes));
+  // The largest near-cubic grid within cap.
+  const auto g = slotGrid(-cap);
+  return std::int64_t(g[0]) * g[1] * g[2];
+}
+
+// wanted > 0: a near-cubic grid of at least `wanted` slots (within the GL limit); wanted < 0: the
+// largest near-cubic grid of at most -wanted slots.
+std::array<int, 3> BrickAtlas::slotGrid(std::int64_t wanted) const {
+  const int perAxis = slotsPerAxis(slotStride());
+  if (wanted < 0) {
+    const std::int64_t cap = -wanted;
+    const int s0 = std::clamp(static_cast<int>(std::floor(std::cbrt(double(cap)) + 1e-9)), 1, perAxis);
+    const int s1 = std::clamp(static_cast<int>(std::floor(std::sqrt(double(cap / s0)) + 1e-9)), 1, perAxis);
+    const int s2 = static_cast<int>(std::clamp<std::int64_t>(cap / (std::int64_t(s0) * s1), 1, perAxis));
+    return {s0, s1, s2};
+  }
   wanted = std::max<std::int64_t>(1, wanted);
   if (wanted > std::int64_t(perAxis) * perAxis * perAxis)
     throw std::runtime_error("the active bricks do not fit one atlas within GL_MAX_3D_TEXTURE_SIZE");
-  int s = std::min(perAxis, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(wanted)))));
-  slots_ = {s, s, 1};
-  slots_[1] = static_cast<int>(std::min<std::int64_t>(perAxis, (wanted + s - 1) / s));
-  if (std::int64_t(slots_[0]) * slots_[1] < wanted)
-    slots_[2] = static_cast<int>((wanted + std::int64_t(slots_[0]) * slots_[1] - 1) / (std::int64_t(slots_[0]) * slots_[1]));
+  const int s = std::min(perAxis, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(wanted)))));
+  std::array<int, 3> g{s, static_cast<int>(std::min<std::int64_t>(perAxis, (wanted + s - 1) / s)), 1};
+  if (std::int64_t(g[0]) * g[1] < wanted)
+    g[2] = static_cast<int>((wanted + std::int64_t(g[0]) * g[1] - 1) / (std::int64_t(g[0]) * g[1]));
+  return g;
+}
+
+// An atlas of at least `wanted` slots, at most maxSlots(). Drops what was resident.
+void BrickAtlas::allocate(std::int64_t wanted) {
+  const std::int64_t cap = maxSlots();
+  auto g = slotGrid(std::min(std::max<std::int64_t>(1, wanted), cap));
+  if (std::int64_t(g[0]) * g[1] * g[2] > cap) g = slotGrid(-cap);
+  slots_ = g;
   capacity_ = std::int64_t(slots_[0]) * slots_[1] * slots_[2];
   if (atlas_) glDeleteTextures(1, &atlas_);
   const auto size = atlasSize();
   atlas_ = makeTexture3D(texelFormat(volume_.info().storage).internal, size[0], size[1], size[2], true);
-  brickOfSlot_.assign(capacity_, -1);
-  std::fill(slotOfBrick_.begin(), slotOfBrick_.end(), -1);
-  stats_.atlasBytes = capacity_ * std::int64_t(slotStride()) * slotStride() * slotStride() *
-                      texelFormat(volume_.info().storage).bytes;
+  keyOfSlot_.assign(capacity_, -1);
+  std::fill(slotOfKey_.begin(), slotOfKey_.end(), -1);
+  stats_.atlasBytes = capacity_ * stats_.slotBytes;
 }
 
-void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves) {
+// Per active brick its level: the finest level whose bricks fit maxSlots(), then the nearest of
+// those refined one level while the slots last.
+void BrickAtlas::chooseLevels(const std::vector<std::int64_t>& activeList, const std::array<double, 3>* eye) {
+  std::fill(levelOfBrick_.begin(), levelOfBrick_.end(), std::int8_t(-1));
+  const std::int64_t limit = maxSlots();
+  const int coarsest = static_cast<int>(keyOffset_.size()) - 2;
+  const auto groupsAt = [&](int l) {
+    std::vector<std::int64_t> g;
+    g.reserve(activeList.size());
+    for (auto b : activeList) g.push_back(coarseBrick(l, b));
+    std::sort(g.begin(), g.end());
+    g.erase(std::unique(g.begin(), g.end()), g.end());
+    return g;
+  };
+  int L = 0;
+  std::vector<std::int64_t> groups = groupsAt(0);
+  while (std::int64_t(groups.size()) > limit && L < coarsest) groups = groupsAt(++L);
+  for (auto b : activeList) levelOfBrick_[b] = static_cast<std::int8_t>(L);
+  if (L == 0) return;
+  // Refinement: level-L bricks nearest the eye first (ties: by index), each costing its active
+  // level-(L-1) bricks less the one slot it frees.
+  const auto n = levelBricks(L);
+  const double side = double(brickVoxels_) * double(std::int64_t(1) << L);
+  std::vector<std::pair<double, std::int64_t>> order;
+  for (auto g : groups) {
+    double d = double(g);
+    if (eye) {
+      const double c[3] = {(double(g % n[0]) + 0.5) * side, (double((g / n[0]) % n[1]) + 0.5) * side,
+                           (double(g / (n[0] * n[1])) + 0.5) * side};
+      d = std::hypot(c[0] - (*eye)[0], c[1] - (*eye)[1], c[2] - (*eye)[2]);
+    }
+    order.emplace_back(d, g);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::vector<std::int64_t>> members(groups.size());  // active bricks per group
+  std::vector<std::int64_t> finer(groups.size());                 // their distinct level-(L-1) bricks
+  for (auto b : activeList) {
+    const auto it = std::lower_bound(groups.begin(), groups.end(), coarseBrick(L, b));
+    members[it - groups.begin()].push_back(b);
+  }
+  std::int64_t used = static_cast<std::int64_t>(groups.size());
+  for (const auto& [d, g] : order) {
+    const std::size_t gi = std::lower_bound(groups.begin(), groups.end(), g) - groups.begin();
+    std::vector<std::int64_t> f;
+    for (auto b : members[gi]) f.push_back(coarseBrick(L - 1, b));
+    std::sort(f.begin(), f.end());
+    const std::int64_t cost = std::int64_t(std::unique(f.begin(), f.end()) - f.begin()) - 1;
+    if (used + cost > limit) continue;
+    used += cost;
+    for (auto b : members[gi]) levelOfBrick_[b] = static_cast<std::int8_t>(L - 1);
+  }
+}
+
+void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std::array<double, 3>* eye) {
   if (activeLeaves.size() != static_cast<std::size_t>(leaves_[0]) * leaves_[1] * leaves_[2])
     throw std::invalid_argument("active leaves do not match the scan's leaf grid");
   const int lpb = brickVoxels_ / 8;
@@ -149,71 +288,99 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves) {
         ++stats_.activeLeaves;
         active_[(std::size_t(z / lpb) * bricks_[1] + y / lpb) * bricks_[0] + x / lpb] = 1;
       }
-  std::vector<std::int64_t> wanted;  // active and not resident
-  stats_.activeBricks = 0;
-  for (std::size_t b = 0; b < active_.size(); ++b) {
-    if (!active_[b]) continue;
-    ++stats_.activeBricks;
-    if (slotOfBrick_[b] < 0) wanted.push_back(static_cast<std::int64_t>(b));
+  std::vector<std::int64_t> activeList;
+  for (std::size_t b = 0; b < active_.size(); ++b)
+    if (active_[b]) activeList.push_back(static_cast<std::int64_t>(b));
+  stats_.activeBricks = static_cast<std::int64_t>(activeList.size());
+  stats_.budgetBytes = budget_;
+  if (atlas_ && capacity_ > maxSlots()) {  // a smaller budget than the atlas holds
+    glDeleteTextures(1, &atlas_);
+    atlas_ = 0;
   }
-  if (!atlas_) allocate(stats_.activeBricks);
+  chooseLevels(activeList, eye);
+  // The keys to show, and those of them not resident.
+  std::vector<char> wantedKey(slotOfKey_.size(), 0);
+  std::vector<std::int64_t> keys;
+  for (auto b : activeList) {
+    const std::int64_t k = key(levelOfBrick_[b], coarseBrick(levelOfBrick_[b], b));
+    if (!wantedKey[k]) keys.push_back(k);
+    wantedKey[k] = 1;
+  }
+  std::sort(keys.begin(), keys.end());
+  if (!atlas_) allocate(static_cast<std::int64_t>(keys.size()));
+  std::vector<std::int64_t> missing;
+  for (auto k : keys)
+    if (slotOfKey_[k] < 0) missing.push_back(k);
   std::int64_t freeSlots = 0;
-  for (auto b : brickOfSlot_) freeSlots += b < 0;
-  if (std::int64_t(wanted.size()) > freeSlots) {
-    // Evict the cached bricks no longer active; grow the atlas if that is not enough.
+  for (auto k : keyOfSlot_) freeSlots += k < 0;
+  if (std::int64_t(missing.size()) > freeSlots) {
+    // Evict the cached bricks no longer shown; grow the atlas (within the budget) if that is not enough.
     std::int64_t evictable = 0;
-    for (std::size_t b = 0; b < active_.size(); ++b) evictable += slotOfBrick_[b] >= 0 && !active_[b];
-    if (std::int64_t(wanted.size()) <= freeSlots + evictable) {
-      for (std::size_t b = 0; b < active_.size(); ++b)
-        if (slotOfBrick_[b] >= 0 && !active_[b] && std::int64_t(wanted.size()) > freeSlots) {
-          brickOfSlot_[slotOfBrick_[b]] = -1;
-          slotOfBrick_[b] = -1;
+    for (auto k : keyOfSlot_) evictable += k >= 0 && !wantedKey[k];
+    if (std::int64_t(missing.size()) <= freeSlots + evictable) {
+      for (std::int64_t s = 0; s < capacity_ && std::int64_t(missing.size()) > freeSlots; ++s)
+        if (keyOfSlot_[s] >= 0 && !wantedKey[keyOfSlot_[s]]) {
+          slotOfKey_[keyOfSlot_[s]] = -1;
+          keyOfSlot_[s] = -1;
           ++freeSlots;
         }
     } else {
-      allocate(std::max<std::int64_t>(stats_.activeBricks, capacity_ + capacity_ / 2));
-      wanted.clear();
-      for (std::size_t b = 0; b < active_.size(); ++b)
-        if (active_[b]) wanted.push_back(static_cast<std::int64_t>(b));
+      allocate(std::max<std::int64_t>(static_cast<std::int64_t>(keys.size()), capacity_ + capacity_ / 2));
+      missing = keys;
     }
   }
-  // Fill and upload the new bricks, a batch at a time (bounded staging memory).
+  // Fill and upload the new bricks, level by level, a batch at a time (bounded staging memory).
   const int stride = slotStride();
   const TexelFormat f = texelFormat(volume_.info().storage);
   const std::size_t perBrick = std::size_t(stride) * stride * stride * f.bytes;
   const std::size_t batch = std::max<std::size_t>(1, (std::size_t(256) << 20) / perBrick);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::int64_t nextFree = 0;
-  sparse::visitGrid(volume_, [&](const auto& grid) {
-    using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
-    const sparse::BlockTable<TreeT> table(grid.tree(), volume_.scan().dims);
-    std::vector<std::uint8_t> staging;
-    for (std::size_t first = 0; first < wanted.size(); first += batch) {
-      const std::vector<std::int64_t> part(wanted.begin() + first,
-                                           wanted.begin() + std::min(wanted.size(), first + batch));
-      fillBricks(table, part, bricks_, brickVoxels_, stride, staging);
-      for (std::size_t n = 0; n < part.size(); ++n) {
-        while (brickOfSlot_[nextFree] >= 0) ++nextFree;
-        brickOfSlot_[nextFree] = part[n];
-        slotOfBrick_[part[n]] = nextFree;
-        const auto s = slotCoords(nextFree);
-        glTextureSubImage3D(atlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride, f.format,
-                            f.type, staging.data() + n * perBrick);
+  for (int l = 0; l + 1 < static_cast<int>(keyOffset_.size()); ++l) {
+    std::vector<std::int64_t> bricks;  // level-l brick indices to upload
+    for (auto k : missing)
+      if (k >= keyOffset_[l] && k < keyOffset_[l + 1]) bricks.push_back(k - keyOffset_[l]);
+    if (bricks.empty()) continue;
+    const auto nb = levelBricks(l);
+    const std::array<int, 3> grid{int(nb[0]), int(nb[1]), int(nb[2])};
+    const sparse::Volume& lv = level(l);
+    sparse::visitGrid(lv, [&](const auto& g) {
+      using TreeT = typename std::decay_t<decltype(g)>::TreeType;
+      const sparse::BlockTable<TreeT> table(g.tree(), lv.scan().dims);
+      std::vector<std::uint8_t> staging;
+      for (std::size_t first = 0; first < bricks.size(); first += batch) {
+        const std::vector<std::int64_t> part(bricks.begin() + first,
+                                             bricks.begin() + std::min(bricks.size(), first + batch));
+        fillBricks(table, part, grid, brickVoxels_, stride, staging);
+        for (std::size_t n = 0; n < part.size(); ++n) {
+          while (keyOfSlot_[nextFree] >= 0) ++nextFree;
+          const std::int64_t k = key(l, part[n]);
+          keyOfSlot_[nextFree] = k;
+          slotOfKey_[k] = nextFree;
+          const auto s = slotCoords(nextFree);
+          glTextureSubImage3D(atlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride, f.format,
+                              f.type, staging.data() + n * perBrick);
+        }
       }
-    }
-  });
-  stats_.uploadedBricks = static_cast<std::int64_t>(wanted.size());
-  // The page table maps every resident brick (cached ones hold real voxels too).
+    });
+  }
+  stats_.uploadedBricks = static_cast<std::int64_t>(missing.size());
+  // The page table: an active brick maps to the slot of the level it is shown at; an inactive one
+  // to its own (level 0) slot when that is still cached (cached bricks hold real voxels too).
   std::vector<std::uint8_t> page(active_.size() * 4, 0);
   stats_.residentBricks = 0;
+  for (auto k : keyOfSlot_) stats_.residentBricks += k >= 0;
+  stats_.bricksAtLevel.assign(keyOffset_.size() - 1, 0);
   for (std::size_t b = 0; b < active_.size(); ++b) {
-    if (slotOfBrick_[b] < 0) continue;
-    ++stats_.residentBricks;
-    const auto s = slotCoords(slotOfBrick_[b]);
+    const int l = levelOfBrick_[b] >= 0 ? levelOfBrick_[b] : 0;
+    const std::int64_t slot = slotOfKey_[key(l, coarseBrick(l, static_cast<std::int64_t>(b)))];
+    if (slot < 0) continue;
+    if (levelOfBrick_[b] >= 0) ++stats_.bricksAtLevel[l];
+    const auto s = slotCoords(slot);
     page[b * 4 + 0] = static_cast<std::uint8_t>(s[0]);
     page[b * 4 + 1] = static_cast<std::uint8_t>(s[1]);
     page[b * 4 + 2] = static_cast<std::uint8_t>(s[2]);
-    page[b * 4 + 3] = 1;
+    page[b * 4 + 3] = static_cast<std::uint8_t>(1 + l);
   }
   glTextureSubImage3D(pageTable_, 0, 0, 0, 0, bricks_[0], bricks_[1], bricks_[2], GL_RGBA_INTEGER, GL_UNSIGNED_BYTE,
                       page.data());

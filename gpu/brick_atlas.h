@@ -7,10 +7,20 @@
 //
 // Three textures describe the cache to the shader:
 // - the atlas (R8 / R16 / R32F), slot (sx, sy, sz) at texel (sx, sy, sz) * (brickVoxels + 4);
-// - the page table (RGBA8UI, one texel a brick): the brick's slot and w = 1, or w = 0: empty;
+// - the page table (RGBA8UI, one texel a brick of the scan): the slot of the brick that shows it
+//   and w = 1 + its level of detail, or w = 0: empty;
 // - the occupancy (R8UI, one texel a leaf): 1 where the transfer function makes the leaf visible.
 // A transfer-function change calls update() with the new active leaves; bricks already resident
 // stay and are not uploaded again. Needs a current GL context.
+//
+// The GPU memory budget (issue 7): the atlas texture never holds more than budget() bytes (one
+// slot at least: a budget below one slot's bytes gets one slot). When the active bricks do not
+// fit, coarser levels of detail (sparse/lod_level.h: 2x, 4x, ... per axis) stand in: the finest
+// level L at which the active bricks' level-L bricks (each covering 2^L x 2^L x 2^L bricks of the
+// scan) fit is taken, and then the level-L bricks nearest the eye are refined back to level L - 1
+// while the slots last. Every active brick is shown at some level, so the part is never blank.
+// A level-L brick is a brick of the level-L volume (brickVoxels^3 of its voxels, with the apron);
+// the shader maps a scan position p to the level's voxel coordinate (p + 0.5) / 2^L - 0.5.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -27,6 +37,11 @@ struct BrickAtlasStats {
   std::int64_t uploadedBricks = 0;   // by the last update
   std::int64_t atlasBytes = 0;       // the atlas texture's size
   std::int64_t activeVoxelBytes = 0; // active leaves * 512 voxels, in the scan's precision
+  std::int64_t budgetBytes = 0;      // the budget the last update ran under (0: none)
+  std::int64_t slotBytes = 0;        // one slot, apron included
+  std::vector<std::int64_t> bricksAtLevel;  // active bricks of the scan shown at level L (index L)
+  int finestLevel() const;           // the finest / coarsest level an active brick is shown at (-1: none)
+  int coarsestLevel() const;
   double overhead() const { return activeVoxelBytes ? double(atlasBytes) / double(activeVoxelBytes) - 1.0 : 0.0; }
 };
 
@@ -40,8 +55,23 @@ class BrickAtlas {
   BrickAtlas(const BrickAtlas&) = delete;
   BrickAtlas& operator=(const BrickAtlas&) = delete;
 
-  // activeLeaves: per 8^3 leaf, in sparse::LeafStats order, 1 if visible.
-  void update(const std::vector<std::uint8_t>& activeLeaves);
+  // activeLeaves: per 8^3 leaf, in sparse::LeafStats order, 1 if visible. eye: the camera in
+  // index space, to rank bricks for the level of detail (nearest finest); null: brick order.
+  void update(const std::vector<std::uint8_t>& activeLeaves, const std::array<double, 3>* eye = nullptr);
+
+  // The budget in bytes for the atlas texture (0: none, the atlas grows as needed). Takes effect
+  // at the next update, which then reallocates when the atlas is larger.
+  void setBudget(std::int64_t bytes);
+  std::int64_t budget() const { return budget_; }
+  // The slots the budget allows within GL_MAX_3D_TEXTURE_SIZE.
+  std::int64_t maxSlots() const;
+  // Per brick of the scan (brick order): the level it is shown at by the last update, -1: none.
+  const std::vector<std::int8_t>& brickLevels() const { return levelOfBrick_; }
+  // Level `l` of the scan (0: the scan itself), built on first use from level l - 1.
+  const sparse::Volume& level(int l);
+  int levelsBuilt() const { return static_cast<int>(levels_.size()); }
+  // Levels built elsewhere (e.g. loaded from the cache): levels[0] must be the scan's level 1.
+  void setLevels(std::vector<sparse::Volume> coarser);
 
   int brickVoxels() const { return brickVoxels_; }
   int slotStride() const { return brickVoxels_ + 2 * kApron; }
@@ -57,16 +87,25 @@ class BrickAtlas {
 
  private:
   void allocate(std::int64_t slots);
-  void upload(std::int64_t brick, std::int64_t slot);
   std::array<int, 3> slotCoords(std::int64_t slot) const;
+  std::array<int, 3> slotGrid(std::int64_t wanted) const;
+  // Level-L bricks per axis, and the key of level-L brick index i.
+  std::array<std::int64_t, 3> levelBricks(int l) const;
+  std::int64_t key(int l, std::int64_t coarseBrick) const;
+  std::int64_t coarseBrick(int l, std::int64_t brick) const;
+  void chooseLevels(const std::vector<std::int64_t>& activeList, const std::array<double, 3>* eye);
 
   sparse::Volume volume_;
+  std::vector<sparse::Volume> levels_;     // levels_[0] = the scan
   int brickVoxels_;
+  std::int64_t budget_ = 0;
   std::array<int, 3> leaves_{}, bricks_{}, slots_{};
   std::int64_t capacity_ = 0;
-  std::vector<std::int64_t> slotOfBrick_;  // -1: not resident
-  std::vector<std::int64_t> brickOfSlot_;  // -1: free
+  std::vector<std::int64_t> keyOffset_;    // first key of each level
+  std::vector<std::int64_t> slotOfKey_;    // -1: not resident (keys of every level)
+  std::vector<std::int64_t> keyOfSlot_;    // -1: free
   std::vector<std::uint8_t> active_;       // per brick, by the last update
+  std::vector<std::int8_t> levelOfBrick_;  // per brick, by the last update
   unsigned atlas_ = 0, pageTable_ = 0, occupancy_ = 0;
   BrickAtlasStats stats_;
 };

@@ -11,6 +11,7 @@
 #include "gpu/block_culling.h"
 #include "gpu/block_culling_2d.h"
 #include "gpu/frame_geometry.h"
+#include "gpu/preintegration.h"
 #include "gpu/raycast_program.h"
 
 namespace ctvdb::gpu {
@@ -55,12 +56,14 @@ GlRaycaster::GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& 
   table2d_.assign(static_cast<std::size_t>(n) * n, {0, 0, 0, 0});
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(tf2dTexture_, 0, 0, 0, n, n, GL_RGBA, GL_FLOAT, table2d_.data());
+  gpuMemory_ = queryGpuMemory();
+  atlas_->setBudget(defaultAtlasBudget(gpuMemory_));
 }
 
 GlRaycaster::~GlRaycaster() {
   glDeleteFramebuffers(1, &fbo_);
-  const GLuint textures[5] = {colour_, tfTexture_, tf2dTexture_, lhTexture_, sizeBinTexture_};
-  glDeleteTextures(5, textures);
+  const GLuint textures[6] = {colour_, tfTexture_, tf2dTexture_, lhTexture_, sizeBinTexture_, preintTexture_};
+  glDeleteTextures(6, textures);
   glDeleteVertexArrays(1, &vao_);
 }
 
@@ -69,6 +72,11 @@ void GlRaycaster::setTransferFunction(const io::TransferFunction1D& tf) {
   table_ = tf.lookupTable(volume_.info().minValue, volume_.info().maxValue, 256);
   glTextureSubImage1D(tfTexture_, 0, 0, 256, GL_RGBA, GL_FLOAT, table_.data());
   ++tfVersion_;
+}
+
+void GlRaycaster::setAtlasBudget(std::int64_t bytes) {
+  atlas_->setBudget(bytes);
+  activeKey_.clear();
 }
 
 void GlRaycaster::setTransferFunction2D(const io::TransferFunction2D& tf) {
@@ -103,6 +111,8 @@ void GlRaycaster::setLhVolume(const LhPairVolume& lh) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(lh.dims[0]), GLsizei(lh.dims[1]), GLsizei(lh.dims[2]), GL_RG,
                       GL_FLOAT, lh.values.data());
+  lhRanges_ = lhLeafRanges(lh);
+  ++auxVersion_;
 }
 
 void GlRaycaster::setFeatureSize(const SizeBinVolume& bins) {
@@ -112,35 +122,98 @@ void GlRaycaster::setFeatureSize(const SizeBinVolume& bins) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTextureSubImage3D(sizeBinTexture_, 0, 0, 0, 0, GLsizei(bins.dims[0]), GLsizei(bins.dims[1]), GLsizei(bins.dims[2]),
                       GL_RED_INTEGER, GL_UNSIGNED_BYTE, bins.bins.data());
+  binRanges_ = sizeBinLeafRanges(bins);
+  ++auxVersion_;
 }
 
 void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
   const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
   const bool iso = params.mode == RenderMode::Iso;
-  char isoKey[64];
-  std::snprintf(isoKey, sizeof(isoKey), "iso:%.17g", params.isoValue);
-  const bool gm2d = isGm2d(params.mode);
-  // lh and fs: every leaf (the LH pair and the pores are not culled by density; the density
-  // bricks are needed for the gradient everywhere).
-  const bool all = isLh(params.mode) || isFs(params.mode);
-  const std::string key = all    ? std::string("all")
-                          : iso  ? std::string(isoKey)
-                          : gm2d ? "tf2d:" + std::to_string(tf2dVersion_)
-                                 : "tf:" + std::to_string(tfVersion_);
+  const bool gm2d = isGm2d(params.mode), lh = isLh(params.mode), fs = isFs(params.mode);
+  char buffer[160];
+  std::string key;
+  if (!culling_) key = "all";
+  else if (iso) {
+    std::snprintf(buffer, sizeof(buffer), "iso:%.17g", params.isoValue);
+    key = buffer;
+  } else if (gm2d) key = "tf2d:" + std::to_string(tf2dVersion_);
+  else if (lh) key = "lh:" + std::to_string(tf2dVersion_) + ":" + std::to_string(auxVersion_);
+  else if (fs) key = "fs:" + std::to_string(tf2dVersion_) + ":" + std::to_string(tfVersion_) + ":" + std::to_string(auxVersion_);
+  else key = "tf:" + std::to_string(tfVersion_);
+  // Visibility: only the leaves the (clipped) ray box reaches, with a voxel to spare.
+  const auto& dims = volume_.scan().dims;
+  std::array<std::int64_t, 3> leafLo{0, 0, 0}, leafHi{0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    double c0 = 0, c1 = double(dims[a] - 1);
+    if (params.clip.enabled) {
+      c0 = std::max(c0, std::min(params.clip.min[a], params.clip.max[a]));
+      c1 = std::min(c1, std::max(params.clip.min[a], params.clip.max[a]));
+    }
+    leafLo[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c0 - 1.5)), 0, dims[a] - 1) >> 3;
+    leafHi[a] = c1 < c0 ? -1 : std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c1 + 1.5)), 0, dims[a] - 1) >> 3;
+  }
+  std::snprintf(buffer, sizeof(buffer), "|%lld,%lld,%lld-%lld,%lld,%lld|budget:%lld", (long long)leafLo[0],
+                (long long)leafLo[1], (long long)leafLo[2], (long long)leafHi[0], (long long)leafHi[1],
+                (long long)leafHi[2], (long long)atlas_->budget());
+  key += buffer;
+  // Levels of detail are ranked by the distance to the eye: with more than one level in use, a
+  // camera move (by a brick or more) chooses again.
+  const FrameGeometry g = frameGeometry(volume_.scan(), params);
+  std::array<double, 3> eye;
+  for (int a = 0; a < 3; ++a) eye[a] = (g.eye[a] - volume_.scan().origin[a]) / volume_.scan().spacing[a];
+  if (atlas_->stats().coarsestLevel() > 0) {
+    std::snprintf(buffer, sizeof(buffer), "|eye:%lld,%lld,%lld", (long long)std::floor(eye[0] / atlas_->brickVoxels()),
+                  (long long)std::floor(eye[1] / atlas_->brickVoxels()), (long long)std::floor(eye[2] / atlas_->brickVoxels()));
+    key += buffer;
+  }
   if (key == activeKey_) return;
-  if (all) {
-    atlas_->update(std::vector<std::uint8_t>(static_cast<std::size_t>(atlas_->leaves()[0]) * atlas_->leaves()[1] *
-                                                 atlas_->leaves()[2], 1));
+  const std::size_t leafCount = static_cast<std::size_t>(atlas_->leaves()[0]) * atlas_->leaves()[1] * atlas_->leaves()[2];
+  std::vector<std::uint8_t> active;
+  if (!culling_) {
+    active.assign(leafCount, 1);
   } else if (gm2d) {
-    atlas_->update(activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax));
+    active = activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
+  } else if (lh) {
+    if (!lhRanges_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
+    active = activeBlocksLh(stats_, *lhRanges_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
   } else if (iso) {
-    atlas_->update(activeBlocksIso(stats_, params.isoValue));
+    active = activeBlocksIso(stats_, params.isoValue);
   } else {
     std::vector<float> alpha(table_.size());
     for (std::size_t i = 0; i < table_.size(); ++i) alpha[i] = table_[i][3];
-    atlas_->update(activeBlocks(stats_, OpacitySat1D(alpha), vmin, vmax));
+    if (fs) {
+      if (!binRanges_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
+      active = activeBlocksFs(stats_, *binRanges_, OpacitySat2D(lutAlpha(table2d_)), OpacitySat1D(alpha), vmin, vmax);
+    } else {
+      active = activeBlocks(stats_, OpacitySat1D(alpha), vmin, vmax);
+    }
   }
+  const auto& n = atlas_->leaves();
+  for (std::int64_t z = 0; z < n[2]; ++z)
+    for (std::int64_t y = 0; y < n[1]; ++y)
+      for (std::int64_t x = 0; x < n[0]; ++x)
+        if (x < leafLo[0] || x > leafHi[0] || y < leafLo[1] || y > leafHi[1] || z < leafLo[2] || z > leafHi[2])
+          active[static_cast<std::size_t>((z * n[1] + y) * n[0] + x)] = 0;
+  atlas_->update(active, &eye);
   activeKey_ = key;
+}
+
+void GlRaycaster::updatePreintegration(const RenderParams& params) {
+  char key[96];
+  std::snprintf(key, sizeof(key), "%d:%.17g", tfVersion_, params.stepVoxels);
+  if (preintTexture_ && preintKey_ == key) return;
+  if (!preintTexture_) {
+    glCreateTextures(GL_TEXTURE_2D, 1, &preintTexture_);
+    glTextureStorage2D(preintTexture_, 1, GL_RGBA32F, 256, 256);
+    glTextureParameteri(preintTexture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(preintTexture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(preintTexture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(preintTexture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  const auto table = preintegrationTable(table_, params.stepVoxels);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(preintTexture_, 0, 0, 0, 256, 256, GL_RGBA, GL_FLOAT, table.data());
+  preintKey_ = key;
 }
 
 void GlRaycaster::resizeTarget(int width, int height) {
@@ -161,6 +234,8 @@ void GlRaycaster::draw(const RenderParams& params) {
   if (isLh(params.mode) && !lhTexture_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
   if (isFs(params.mode) && !sizeBinTexture_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
   updateActiveLeaves(params);
+  const bool preintegrated = params.preintegrated && supportsPreintegration(params.mode);
+  if (preintegrated) updatePreintegration(params);
   const FrameGeometry g = frameGeometry(volume_.scan(), params);
   resizeTarget(g.width, g.height);
   const GLuint program = programs_.program(raycastVertexRecipe(), raycastFragmentRecipe(params));
@@ -247,6 +322,7 @@ void GlRaycaster::draw(const RenderParams& params) {
   glBindTextureUnit(4, tf2dTexture_);
   if (isLh(params.mode)) glBindTextureUnit(5, lhTexture_);
   if (isFs(params.mode)) glBindTextureUnit(6, sizeBinTexture_);
+  if (preintegrated) glBindTextureUnit(7, preintTexture_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, g.width, g.height);
   glDisable(GL_DEPTH_TEST);

@@ -13,6 +13,8 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   const bool shading = isShaded(mode);  // gm-modulated and gm2d-shaded are Phong-shaded too
   const bool lh = isLh(mode), fs = isFs(mode);
   const bool gradient = shading || gm2d || lh || fs;  // gm2d classifies by |g|; lh and fs modulate by it
+  const bool preintegrated = params.preintegrated && supportsPreintegration(mode);
+  const bool sobel = params.gradient == GradientOperator::Sobel;
   const bool illuminatedClip = params.clip.enabled && params.clip.illuminated && shading;
   ShaderRecipe r;
   switch (mode) {
@@ -35,14 +37,17 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   if (params.clip.enabled) r.defines.push_back("USE_CLIP_BOX");
   if (illuminatedClip) r.defines.push_back("USE_ILLUMINATED_CLIP");
   if (params.jitter) r.defines.push_back("USE_JITTER");
+  if (gradient && sobel) r.defines.push_back("GRADIENT_SOBEL");
+  if (preintegrated) r.defines.push_back("USE_PREINTEGRATION");
 
   r.units = {"ray_geometry.glsl", "volume_atlas.glsl"};
   if (params.skipping) r.units.push_back("occupancy_skip.glsl");
   if (gm2d) r.units.push_back("classify_2d_gm.glsl");
   else if (lh) r.units.push_back("classify_2d_lh.glsl");
   else if (fs) r.units.push_back("classify_fs.glsl");
+  else if (preintegrated) r.units.push_back("classify_preint.glsl");
   else if (!iso) r.units.push_back("classify_1d.glsl");
-  if (gradient) r.units.push_back("gradient.glsl");
+  if (gradient) r.units.push_back(sobel ? "gradient_sobel.glsl" : "gradient.glsl");
   if (shading) r.units.push_back("shade_phong.glsl");
   if (illuminatedClip) r.units.push_back("clip_box.glsl");
   if (params.jitter) r.units.push_back("jitter.glsl");

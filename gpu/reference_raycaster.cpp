@@ -51,6 +51,13 @@
 //    gradientMax <= 0) BEFORE the opacity correction, g the density gradient; in the illuminated
 //    clip layer (shaded only) the factor is 1 and the normal the face's, as gm-modulated.
 //    Unshaded: colour = LUT rgb; shaded: Phong as dvr-shaded.
+// 13. Sobel (RenderParams::gradient): every gradient above is the 3x3x3 Sobel operator of
+//    render_params.h on value(q + o), o in {-1,0,1}^3, with value()'s clamping. Pre-integration
+//    (dvr, dvr-shaded): segment k runs from the normalized density of sample k-1 (of sample k for
+//    k = 0) to that of sample k; a segment with table opacity 0 is skipped; shading uses sample
+//    k's gradient. The GL raycaster starts a segment afresh after a skipped leaf or brick: the
+//    skipped sample lies in a leaf whose dilated value range (which holds both ends) is invisible,
+//    so that segment's table entry is clear either way.
 #include "gpu/reference_raycaster.h"
 
 #include <tbb/blocked_range.h>
@@ -63,6 +70,7 @@
 #include <type_traits>
 
 #include "gpu/frame_geometry.h"
+#include "gpu/preintegration.h"
 #include "gpu/volume_sampler.h"
 #include "sparse/volume_grid.h"
 
@@ -81,7 +89,57 @@ struct Frame {
   double vmin = 0, vmax = 0;
   Vec3 origin, invSpacing;
   AuxVolumes aux;  // lh / fs modes
+  std::vector<std::array<float, 4>> preint;  // pre-integrated dvr modes: 256 x 256, index back * 256 + front
 };
+
+// The pre-integration table at (front, back) normalized densities, bilinear with entry i at i / 255.
+std::array<double, 4> lookupSegment(const Frame& f, double tf, double tb) {
+  const int n = 256;
+  const auto axis = [](double v, int* i0, double* w) {
+    const double x = std::clamp(v, 0.0, 1.0) * (n - 1);
+    *i0 = std::min(static_cast<int>(std::floor(x)), n - 2);
+    *w = x - *i0;
+  };
+  int x0, y0;
+  double wx, wy;
+  axis(tf, &x0, &wx);
+  axis(tb, &y0, &wy);
+  const auto& a = f.preint[static_cast<std::size_t>(y0) * n + x0];
+  const auto& b = f.preint[static_cast<std::size_t>(y0) * n + x0 + 1];
+  const auto& c = f.preint[static_cast<std::size_t>(y0 + 1) * n + x0];
+  const auto& d = f.preint[static_cast<std::size_t>(y0 + 1) * n + x0 + 1];
+  std::array<double, 4> r;
+  for (int k = 0; k < 4; ++k)
+    r[k] = (1.0 - wy) * ((1.0 - wx) * a[k] + wx * b[k]) + wy * ((1.0 - wx) * c[k] + wx * d[k]);
+  return r;
+}
+
+// The density gradient at q by the chosen operator (render_params.h): central differences (the
+// sampler's) or the 3x3x3 Sobel operator on trilinear samples, both of values as read.
+template <typename Sampler>
+sparse::TrilinearSample gradientSample(const Sampler& s, const std::array<double, 3>& q, GradientOperator op,
+                                       const Vec3& invSpacing) {
+  sparse::TrilinearSample smp = s.sample(q);
+  if (op != GradientOperator::Sobel) return smp;
+  double g[3] = {0, 0, 0};
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const int o[3] = {dx, dy, dz};
+        const double w[3] = {2.0 - std::abs(dx), 2.0 - std::abs(dy), 2.0 - std::abs(dz)};
+        const double v = s.value({q[0] + dx, q[1] + dy, q[2] + dz});
+        g[0] += o[0] * w[1] * w[2] * v;
+        g[1] += o[1] * w[0] * w[2] * v;
+        g[2] += o[2] * w[0] * w[1] * v;
+      }
+  smp.magnitude2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    smp.gradient[a] = g[a] / 32.0 * invSpacing[a];
+    smp.magnitude2 += smp.gradient[a] * smp.gradient[a];
+  }
+  return smp;
+}
 
 // The LH pair (as read) at index position q, trilinear like VolumeSampler::value.
 std::array<double, 2> lhAt(const LhPairVolume& lh, const std::array<double, 3>& q) {
@@ -193,6 +251,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
       return q;
     };
     const double sv = p.stepVoxels;
+    const auto gsample = [&](const std::array<double, 3>& q) { return gradientSample(s, q, p.gradient, f.invSpacing); };
     // Phong with the normalised negative gradient; a zero gradient gives the ambient term only.
     const auto shadeByGradient = [&](const std::array<double, 4>& rgba, const auto& smp, double m) {
       double n[3];
@@ -228,7 +287,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
           if (inLayer(b)) {
             colour = shade(rgba, faceNormal, dir, p.light);
           } else {
-            const auto smp = s.sample(position(b));
+            const auto smp = gsample(position(b));
             const double m = smp.magnitude();
             colour = shadeByGradient(rgba, smp, m);
           }
@@ -245,7 +304,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
         const double t = t0 + (static_cast<double>(k) + j) * f.step;
         if (!(t <= t1)) break;
         const auto q = position(t);
-        const auto smp = s.sample(q);
+        const auto smp = gsample(q);
         const double m = smp.magnitude();
         const std::array<double, 4> rgba =
             lookup2d(f, normalizedDensity(f, s.value(q)), std::clamp(m * gInv, 0.0, 1.0));
@@ -284,7 +343,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
         if (shaded && inLayer(t)) {
           colour = shade(rgba, faceNormal, dir, p.light);
         } else {
-          const auto smp = s.sample(q);
+          const auto smp = gsample(q);
           const double m = smp.magnitude();
           alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
           if (!(alpha > 0)) continue;
@@ -297,11 +356,47 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
     } else {
       const bool shaded = isShaded(p.mode);
       const bool gm = p.mode == RenderMode::GmModulated;
+      const bool pre = !f.preint.empty();
+      double tPrev = -1.0;
       for (std::int64_t k = 0;; ++k) {
         const double t = t0 + (static_cast<double>(k) + j) * f.step;
         if (!(t <= t1)) break;
         const auto q = position(t);
-        const std::array<double, 4> rgba = lookup(f, normalizedDensity(f, s.value(q)));
+        const double tn = normalizedDensity(f, s.value(q));
+        if (pre) {  // the segment from the previous sample (none before the first) to this one
+          std::array<double, 4> seg = lookupSegment(f, tPrev < 0 ? tn : tPrev, tn);
+          tPrev = tn;
+          if (!(seg[3] > 0)) continue;
+          if (shaded) {
+            std::array<double, 3> lit;
+            double n[3];
+            bool has = false;
+            if (inLayer(t)) {
+              for (int c = 0; c < 3; ++c) n[c] = faceNormal[c];
+              has = true;
+            } else {
+              const auto smp = gsample(q);
+              const double m = smp.magnitude();
+              has = m > 0;
+              if (has)
+                for (int c = 0; c < 3; ++c) n[c] = -smp.gradient[c] / m;
+            }
+            if (has) {
+              const double d = std::abs(n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]);
+              const double diffuse = p.light.ka + p.light.kd * d, spec = seg[3] * p.light.ks * std::pow(d, p.light.shininess);
+              for (int c = 0; c < 3; ++c) lit[c] = seg[c] * diffuse + spec;
+            } else {
+              for (int c = 0; c < 3; ++c) lit[c] = seg[c] * p.light.ka;
+            }
+            for (int c = 0; c < 3; ++c) seg[c] = lit[c];
+          }
+          const double w = 1.0 - A;
+          for (int c = 0; c < 3; ++c) C[c] += w * seg[c];
+          A += w * seg[3];
+          if (A >= p.earlyTermination) break;
+          continue;
+        }
+        const std::array<double, 4> rgba = lookup(f, tn);
         double alpha = rgba[3];
         if (!(alpha > 0)) continue;
         std::array<double, 3> colour{rgba[0], rgba[1], rgba[2]};
@@ -309,7 +404,7 @@ void renderPixel(const Sampler& s, const Frame& f, const io::TransferFunction1D&
           if (inLayer(t)) {
             colour = shade(rgba, faceNormal, dir, p.light);
           } else {
-            const auto smp = s.sample(q);
+            const auto smp = gsample(q);
             const double m = smp.magnitude();
             if (gm) alpha *= gradientMax > 0 ? std::min(1.0, m / gradientMax) : 0.0;
             if (!(alpha > 0)) continue;
@@ -352,6 +447,7 @@ Frame makeFrame(const sparse::Volume& volume, const io::TransferFunction1D& tf, 
   f.vmax = volume.info().maxValue;
   f.lut = tf.lookupTable(f.vmin, f.vmax, 256);
   f.aux = aux;
+  if (p.preintegrated && supportsPreintegration(p.mode)) f.preint = preintegrationTable(f.lut, p.stepVoxels);
   const auto& d = scan.dims;
   if (aux.lh && aux.lh->dims != d) throw std::invalid_argument("the LH volume does not match the scan");
   if (aux.sizeBins && aux.sizeBins->dims != d) throw std::invalid_argument("the feature-size volume does not match the scan");

@@ -29,4 +29,13 @@ bool parseRenderMode(const std::string& name, RenderMode* mode) {
   return false;
 }
 
+const char* toString(GradientOperator op) { return op == GradientOperator::Sobel ? "sobel" : "central"; }
+
+bool parseGradientOperator(const std::string& name, GradientOperator* op) {
+  if (name == "central") *op = GradientOperator::Central;
+  else if (name == "sobel") *op = GradientOperator::Sobel;
+  else return false;
+  return true;
+}
+
 }  // namespace ctvdb::gpu

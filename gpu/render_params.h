@@ -45,6 +45,18 @@
 // - Illuminated clipping (thesis §3.2): when the ray enters through a face of the clip box, samples
 //   within max(clipLayer, step) world units of that face use the face's outward normal instead of
 //   the gradient.
+// - Gradient operator (RenderParams::gradient): Central (the above) or Sobel: the 3x3x3 Sobel
+//   operator on trilinear samples at the 26 offsets {-1,0,1}^3 \ 0 around the sample (index
+//   space, indices clamped like the density): g_x = sum over dy,dz of w(dy) w(dz) (v(+1,dy,dz) -
+//   v(-1,dy,dz)) / (16 * 2 * spacing_x), w(0) = 2, w(+-1) = 1 (so a linear ramp gives the central
+//   difference), likewise for y and z. Every use of the gradient (shading, GM, gm2d) takes it.
+// - Pre-integrated classification (RenderParams::preintegrated, dvr and dvr-shaded only; Engel et
+//   al. 2001): sample k classifies the segment from sample k-1 to sample k (sample -1 is sample 0)
+//   with gpu/preintegration.h's 256 x 256 table of the 1D TF for segments of stepVoxels voxels,
+//   density linear along the segment; looked up bilinearly at (front, back) normalized densities,
+//   entry i at i/255 on each axis like the 1D table. The table's colour is premultiplied and its
+//   opacity already accounts for the step, so there is no opacity correction. dvr-shaded: colour
+//   = C * (ka + kd d) + a * ks d^shininess (Phong of the premultiplied colour, d as below).
 // - The frame is composited over `background`, written RGBA8, top row first.
 #pragma once
 #include <array>
@@ -67,6 +79,13 @@ inline bool isGm2d(RenderMode mode) { return mode == RenderMode::Gm2d || mode ==
 inline bool isLh(RenderMode mode) { return mode == RenderMode::Lh || mode == RenderMode::LhShaded; }
 // The feature-size modes (thesis §3.5.2): pores by the 2D TF (density x size bin), the rest by the 1D TF.
 inline bool isFs(RenderMode mode) { return mode == RenderMode::Fs || mode == RenderMode::FsShaded; }
+
+enum class GradientOperator { Central, Sobel };
+// "central", "sobel"
+const char* toString(GradientOperator op);
+bool parseGradientOperator(const std::string& name, GradientOperator* op);
+// The modes pre-integrated classification applies to.
+inline bool supportsPreintegration(RenderMode mode) { return mode == RenderMode::Dvr || mode == RenderMode::DvrShaded; }
 
 struct Camera {
   double azimuthDeg = 35.0;
@@ -97,6 +116,8 @@ struct RenderParams {
   double isoValue = 0.0;        // as read
   int isoRefinement = 8;
   bool skipping = true;         // empty-space skipping (GL); never changes the image
+  GradientOperator gradient = GradientOperator::Central;
+  bool preintegrated = false;   // pre-integrated 1D TF (dvr, dvr-shaded); ignored by other modes
   Camera camera;
   ClipBox clip;
   Lighting light;

@@ -2,7 +2,8 @@
 // t0 + (k + j) * step while t <= t1. The mode and the features are #defines set by
 // gpu/raycast_program.cpp: MODE_ISO | MODE_DVR | MODE_DVR_SHADED | MODE_GM_MODULATED | MODE_GM2D
 // | MODE_LH | MODE_FS (with USE_SHADING: gm2d-shaded, lh-shaded, fs-shaded);
-// USE_GRADIENT, USE_SHADING, USE_SKIPPING, USE_CLIP_BOX, USE_ILLUMINATED_CLIP, USE_JITTER.
+// USE_GRADIENT, USE_SHADING, USE_SKIPPING, USE_CLIP_BOX, USE_ILLUMINATED_CLIP, USE_JITTER,
+// USE_PREINTEGRATION (dvr, dvr-shaded).
 // The details follow gpu/reference_raycaster.cpp's notes.
 uniform vec3 uOrigin, uSpacing;  // world position of voxel (0,0,0)'s centre; world units per voxel
 uniform float uStep;             // world units
@@ -51,6 +52,15 @@ void main() {
     // The brick (and with skipping, the leaf) of the last sample, until the ray leaves its box.
     Brick b;
     float brickExit = -1.0;
+#ifdef USE_PREINTEGRATION
+    // The previous sample's normalized density; after a skip there is none (the segment into a
+    // skipped cell is invisible) and the segment starts at the sample itself.
+    float tPrev = 0.0;
+    bool prevValid = false;
+#define FORGET_PREVIOUS prevValid = false
+#else
+#define FORGET_PREVIOUS
+#endif
 #ifdef USE_SKIPPING
     float leafExit = -1.0;
 #endif
@@ -63,6 +73,7 @@ void main() {
         brickExit = cellExit(p0, invD, p, uBrickVoxels);
 #ifdef USE_SKIPPING
         if (!b.resident) {
+          FORGET_PREVIOUS;
           k = firstSampleAfter(brickExit, t0, uStep, j, k) - 1;
           brickExit = -1.0;
           continue;
@@ -73,13 +84,17 @@ void main() {
       if (t >= leafExit) {
         leafExit = cellExit(p0, invD, p, 8.0);
         if (!leafOccupied(p)) {
+          FORGET_PREVIOUS;
           k = firstSampleAfter(leafExit, t0, uStep, j, k) - 1;
           leafExit = -1.0;
           continue;
         }
       }
 #else
-      if (!b.resident) continue;
+      if (!b.resident) {
+        FORGET_PREVIOUS;
+        continue;
+      }
 #endif
       float texel = sampleBrick(b, p);
 #ifdef MODE_ISO
@@ -134,7 +149,14 @@ void main() {
       compositeSample(acc, c.rgb, c.a);
       if (acc.a >= uEarlyTermination) break;
 #else
+#ifdef USE_PREINTEGRATION
+      float tBack = normalizedDensity(texel);
+      vec4 c = classifySegment(prevValid ? tPrev : tBack, tBack);
+      tPrev = tBack;
+      prevValid = true;
+#else
       vec4 c = classify(texel);
+#endif
       if (!(c.a > 0.0)) continue;
 #ifdef USE_SHADING
       vec3 n;
@@ -145,9 +167,17 @@ void main() {
       if (!inLayer) c.a *= min(1.0, gradientLength * uGradientMaxInv);
       if (!(c.a > 0.0)) continue;
 #endif
+#ifdef USE_PREINTEGRATION
+      c.rgb = shadePhongPremultiplied(c.rgb, c.a, n, hasNormal, dir);
+#else
       c.rgb = shadePhong(c.rgb, n, hasNormal, dir);
 #endif
+#endif
+#ifdef USE_PREINTEGRATION
+      compositeSegment(acc, c);
+#else
       compositeSample(acc, c.rgb, c.a);
+#endif
       if (acc.a >= uEarlyTermination) break;
 #endif
     }

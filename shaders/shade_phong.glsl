@@ -7,6 +7,13 @@ vec3 shadePhong(vec3 rgb, vec3 normal, bool hasNormal, vec3 viewDir) {
   return rgb * (uLight.x + uLight.y * nl) + vec3(uLight.z * pow(nl, uLight.w));
 }
 
+// The same for a premultiplied colour of opacity a (pre-integration): the specular term scales with a.
+vec3 shadePhongPremultiplied(vec3 rgb, float a, vec3 normal, bool hasNormal, vec3 viewDir) {
+  if (!hasNormal) return rgb * uLight.x;
+  float nl = abs(dot(normal, viewDir));
+  return rgb * (uLight.x + uLight.y * nl) + vec3(a * uLight.z * pow(nl, uLight.w));
+}
+
 // Normal = -gradient / |gradient|; none for a zero gradient.
 bool normalFromGradient(vec3 g, out vec3 n) {
   float len = length(g);

@@ -310,3 +310,91 @@ TEST_F(LhFsGlTest, ModesWithoutTheirVolumeThrow) {
 
 }  // namespace
 }  // namespace ctvdb::gpu
+
+namespace ctvdb::gpu {
+namespace {
+
+// Culling in the lh and fs modes (gpu/block_culling_lh_fs.h): fewer leaves active than without,
+// and the same image to the grey level.
+TEST_F(LhFsGlTest, CullingLeavesTheImageUnchanged) {
+  const Scene& s = scene();
+  GlRaycaster gl(s.volume, s.stats);
+  gl.setLhVolume(s.lh);
+  gl.setFeatureSize(s.bins);
+  io::TransferFunction2D red;
+  red.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 0, 256, 256, {1, 0, 0, 0.6})};
+  // Every leaf of this small phantom neighbours a boundary, whose LH pairs span the whole range in
+  // both values, so the lh TFs keep every leaf here: checked for the image only (the culling
+  // itself below, on a ball in air).
+  io::TransferFunction2D airLike;
+  airLike.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 216, 40, 40, {0.3, 0.5, 1, 0.2})};
+  struct Case {
+    RenderMode mode;
+    io::TransferFunction1D tf;
+    io::TransferFunction2D tf2d;
+    bool culls;
+  };
+  const Case cases[] = {{RenderMode::Lh, {}, airLike, false},
+                        {RenderMode::LhShaded, {}, lhTf(), false},
+                        {RenderMode::Fs, io::TransferFunction1D{}, red, true},  // the pores only
+                        {RenderMode::FsShaded, io::TransferFunction1D{}, fsTf(), true},
+                        {RenderMode::FsShaded, denseOnly(), fsTf(), false}};
+  const std::int64_t leaves = s.stats.size();
+  for (const Case& c : cases) {
+    gl.setTransferFunction(c.tf);
+    gl.setTransferFunction2D(c.tf2d);
+    RenderParams p = frame(c.mode);
+    gl.setCulling(true);
+    const Image culled = gl.render(p);
+    const std::int64_t activeLeaves = gl.atlas().stats().activeLeaves;
+    gl.setCulling(false);
+    const Image all = gl.render(p);
+    EXPECT_EQ(gl.atlas().stats().activeLeaves, leaves);
+    std::printf("[ culling ] %-9s active leaves %lld of %lld\n", toString(c.mode), static_cast<long long>(activeLeaves),
+                static_cast<long long>(leaves));
+    if (c.culls) EXPECT_LT(activeLeaves, leaves) << toString(c.mode);
+    EXPECT_GT(coverage(culled), 0.005) << toString(c.mode);
+    EXPECT_EQ(maxDifference(culled, all), 0) << toString(c.mode);
+  }
+}
+
+
+// LH culling on a ball in air: with the material's LH pairs only (both values high), the leaves
+// whose neighbourhood is all air are culled, and the image is the unculled one.
+TEST_F(LhFsGlTest, LhCullingLeavesOutTheAir) {
+  io::ScanInfo info;
+  info.dims = {56, 48, 40};
+  info.type = io::VoxelType::UInt16;
+  std::vector<std::uint16_t> v(static_cast<std::size_t>(info.voxelCount()));
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 56; ++x) {
+        const double r = std::sqrt((x - 28.0) * (x - 28.0) + (y - 24.0) * (y - 24.0) + (z - 20.0) * (z - 20.0));
+        v[(static_cast<std::size_t>(z) * 48 + y) * 56 + x] = static_cast<std::uint16_t>(2000 + 30000 * (0.5 - 0.5 * std::tanh((r - 9) / 1.2)));
+      }
+  io::MemorySource<std::uint16_t> source(info, std::move(v), "ball");
+  const sparse::Volume volume = sparse::ingest(source);
+  const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+  const sparse::Histograms h = sparse::computeHistograms(volume, stats.gradientMax);
+  const LhPairVolume lh = denseLhPair(sparse::computeLh(volume, sparse::LhOptions{}, nullptr, &h));
+  GlRaycaster gl(volume, stats);
+  gl.setLhVolume(lh);
+  io::TransferFunction2D material;  // first and second high: canvas x right, y top
+  material.widgets = {io::Widget::make(io::WidgetKind::Solid, 200, 0, 56, 56, {1, 0.8, 0.5, 0.3})};
+  gl.setTransferFunction2D(material);
+  for (RenderMode m : {RenderMode::Lh, RenderMode::LhShaded}) {
+    gl.setCulling(true);
+    const Image culled = gl.render(frame(m));
+    const std::int64_t active = gl.atlas().stats().activeLeaves;
+    gl.setCulling(false);
+    const Image all = gl.render(frame(m));
+    std::printf("[ culling ] ball %-9s active leaves %lld of %lld\n", toString(m), static_cast<long long>(active),
+                static_cast<long long>(stats.size()));
+    EXPECT_LT(active, stats.size() * 3 / 4);
+    EXPECT_GT(coverage(culled), 0.005);
+    EXPECT_EQ(maxDifference(culled, all), 0) << toString(m);
+  }
+}
+
+}  // namespace
+}  // namespace ctvdb::gpu
