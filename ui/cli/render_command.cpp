@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "gpu/egl_context.h"
 #include "gpu/gl_raycaster.h"
@@ -16,6 +17,7 @@
 #include "io/png_writer.h"
 #include "sparse/feature_size.h"
 #include "sparse/lh.h"
+#include "sparse/lod_cache.h"
 #include "sparse/pore_defaults.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/render_options.h"
@@ -30,6 +32,9 @@ struct RenderCommandArgs {
   double clipLayer = 0.0;
   bool jitter = false, noSkipping = false, reference = false, dumpShader = false, shaded = false;
   std::string tf2dPath;
+  std::string gradient = "central";
+  bool preintegrated = false;
+  std::optional<double> atlasBudgetMb;
   std::string out;
 };
 
@@ -65,6 +70,13 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_flag("--no-skipping", a->noSkipping, "Sample the empty space too (same image, slower)");
   cmd->add_flag("--reference", a->reference, "Render with the CPU reference raycaster instead of GL");
   cmd->add_flag("--dump-shader", a->dumpShader, "Print the composed fragment shader to stdout");
+  cmd->add_option("--gradient", a->gradient, "Gradient operator: central (default) or sobel (3x3x3)")
+      ->check(CLI::IsMember({"central", "sobel"}));
+  cmd->add_flag("--preintegrated", a->preintegrated, "dvr, dvr-shaded: pre-integrated 1D transfer function (Engel et al. 2001)");
+  cmd->add_option("--atlas-budget-mb", a->atlasBudgetMb,
+                  "GPU memory for the brick atlas, MiB (default: 3/4 of the free memory where the driver tells it, "
+                  "else 512); coarser levels of detail stand in when the visible bricks do not fit")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--out", a->out, "Output PNG");
   cmd->callback([scan, render, a] {
     if (a->out.empty() && !a->dumpShader) throw CLI::RequiredError("--out");
@@ -84,6 +96,10 @@ void addRenderCommand(CLI::App& app) {
     const bool gm2d = gpu::isGm2d(p.mode), lh = gpu::isLh(p.mode), fs = gpu::isFs(p.mode);
     if (!a->tf2dPath.empty() && !gm2d && !lh && !fs) throw CLI::ValidationError("--tf2d", "only with --mode gm2d, lh or fs");
     if ((lh || fs) && a->tf2dPath.empty() && !a->dumpShader) throw CLI::RequiredError("--tf2d (with --mode lh / fs)");
+    if (a->preintegrated && !gpu::supportsPreintegration(p.mode))
+      throw CLI::ValidationError("--preintegrated", "only with --mode dvr or dvr-shaded");
+    p.preintegrated = a->preintegrated;
+    gpu::parseGradientOperator(a->gradient, &p.gradient);
     p.jitter = a->jitter;
     p.skipping = !a->noSkipping;
     if (a->clip.size() == 6) {
@@ -132,6 +148,10 @@ void addRenderCommand(CLI::App& app) {
     } else {
       gpu::EglContext context;
       gpu::GlRaycaster gl(v, analysis.stats);
+      if (a->atlasBudgetMb) gl.setAtlasBudget(static_cast<std::int64_t>(*a->atlasBudgetMb * 1048576.0));
+      const sparse::ScanCache cache = scanCache(*scan);
+      gl.atlas().setLevels(sparse::loadLodLevels(cache, v));  // coarser levels from earlier runs
+      const int cachedLevels = gl.atlas().levelsBuilt();
       gl.setTransferFunction(tf);
       if (gm2d || lh || fs) gl.setTransferFunction2D(tf2d);
       if (lh) gl.setLhVolume(lhPair);
@@ -143,6 +163,16 @@ void addRenderCommand(CLI::App& app) {
                    static_cast<long long>(s.residentBricks),
                    static_cast<long long>(gl.atlas().bricks()[0]) * gl.atlas().bricks()[1] * gl.atlas().bricks()[2],
                    s.atlasBytes / 1e6, 100.0 * s.overhead(), static_cast<long long>(s.activeLeaves));
+      for (int l = cachedLevels; l < gl.atlas().levelsBuilt(); ++l) sparse::storeLodLevel(cache, v, l, gl.atlas().level(l));
+      const gpu::GpuMemoryInfo& mem = gl.gpuMemory();
+      std::string levels;
+      for (std::size_t l = 0; l < s.bricksAtLevel.size(); ++l)
+        if (s.bricksAtLevel[l] > 0)
+          levels += (levels.empty() ? "" : ", ") + std::to_string(s.bricksAtLevel[l]) + " at level " + std::to_string(l) +
+                    " (" + std::to_string(1 << l) + "x)";
+      std::fprintf(stderr, "atlas budget: %.1f MB (%s%s), %lld active bricks shown: %s\n", gl.atlasBudget() / 1e6,
+                   a->atlasBudgetMb ? "--atlas-budget-mb" : "default", mem.freeBytes ? (", driver: " + mem.source).c_str() : ", the driver does not tell free memory",
+                   static_cast<long long>(s.activeBricks), levels.empty() ? "none" : levels.c_str());
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     io::writePng(a->out, toRgb(image));
