@@ -7,7 +7,10 @@
 //   PSNR against the as-read reference at step 0.0625 (skipped for 8-bit scans);
 // - LH step x max steps: sparse::computeLh / sparse::lhError as `ctvdb bench lh` uses them, mean
 //   |LH - reference LH| in % of the value range, reference step 0.1 and 200 steps;
-// - gradient operator and pre-integration: not implemented in the renderers (a row says so).
+// - gradient operator (dvr-shaded, step 1): central differences and Sobel, against the fine-step
+//   references of both operators;
+// - pre-integrated vs post-classified (dvr, dvr-shaded): steps 4 ... 0.5 against the post-classified
+//   CPU reference at step 0.0625.
 // --plot PREFIX writes PREFIX_step.png (PSNR against log10 ms for the step knob, legend in
 // PREFIX_step_legend.txt) and PREFIX_accuracy.csv with every row.
 #include <nlohmann/json.hpp>
@@ -404,12 +407,91 @@ void benchAccuracy(const AccuracyArgs& a) {
     report.table("lh", "LH step x max steps", rows, notes);
   }
 
-  report.table("gradient", "Gradient operator (central differences vs Sobel)",
-               {{"gradient", "not implemented", NAN, "-", NAN}},
-               {"Both renderers use central differences only (gpu/render_params.h); no Sobel operator to compare."});
-  report.table("preintegration", "Pre-integrated vs post-classified TF",
-               {{"preintegration", "not implemented", NAN, "-", NAN}},
-               {"Both renderers post-classify only; no pre-integration table to compare."});
+  // Gradient operator: dvr-shaded at the default step, both operators, against the central-
+  // difference reference at the fine step (the step rows' reference) and against a Sobel one.
+  {
+    gpu::RenderParams rp = base;
+    rp.mode = gpu::RenderMode::DvrShaded;
+    rp.stepVoxels = kReferenceStep;
+    rp.gradient = gpu::GradientOperator::Sobel;
+    const gpu::Image sobelReference = gpu::renderReference(v, tf, gradientMax, rp);
+    std::vector<Row> rows;
+    for (gpu::GradientOperator op : {gpu::GradientOperator::Central, gpu::GradientOperator::Sobel}) {
+      gpu::RenderParams p = base;
+      p.mode = gpu::RenderMode::DvrShaded;
+      p.stepVoxels = kDefaultStep;
+      p.gradient = op;
+      const std::string name = std::string(gpu::toString(op)) + (op == gpu::GradientOperator::Central ? " (default)" : "");
+      gpu::Image img = gpu::renderReference(v, tf, gradientMax, p);
+      double ms = medianMs([&] { img = gpu::renderReference(v, tf, gradientMax, p); });
+      rows.push_back({"gradient", name + ", CPU", ms, "PSNR (dB, RGB) vs CPU central step 0.0625", gpu::psnr(img, shadedReference)});
+      rows.push_back({"gradient", name + ", CPU", ms, "PSNR (dB, RGB) vs CPU sobel step 0.0625", gpu::psnr(img, sobelReference)});
+      if (gl) {
+        gpu::Image g = gl->render(p);
+        ms = medianMs([&] { g = gl->render(p); });
+        rows.push_back({"gradient", name + ", GL", ms, "PSNR (dB, RGB) vs CPU central step 0.0625", gpu::psnr(g, shadedReference)});
+        rows.push_back({"gradient", name + ", GL", ms, "PSNR (dB, RGB) vs CPU sobel step 0.0625", gpu::psnr(g, sobelReference)});
+      }
+    }
+    report.table("gradient", "Gradient operator (central differences vs 3x3x3 Sobel), dvr-shaded, step 1", rows,
+                 {"Sobel reads 26 trilinear samples a gradient instead of 6 and smooths the normals; there is no "
+                  "ground-truth normal for a scan, so each operator is measured against both fine-step references. "
+                  "Central differences stay the default: cheaper, and Sobel's smoothing is a change of look, not a "
+                  "smaller error against the central reference.",
+                  gl ? "GL time is a frame with read-back (llvmpipe here, not a GPU)." : glNote});
+  }
+
+  // Pre-integrated against post-classified, per dvr mode and step, against the post-classified CPU
+  // reference at step 0.0625 (which approximates the ray integral both try to reach).
+  for (gpu::RenderMode mode : {gpu::RenderMode::Dvr, gpu::RenderMode::DvrShaded}) {
+    const std::string m = gpu::toString(mode);
+    gpu::RenderParams rp = base;
+    rp.mode = mode;
+    rp.stepVoxels = kReferenceStep;
+    const gpu::Image ref = mode == gpu::RenderMode::DvrShaded ? shadedReference : gpu::renderReference(v, tf, gradientMax, rp);
+    std::vector<Row> rows;
+    bool preMonotone = true, preBetter = true;
+    double lastPre = -INFINITY;
+    std::vector<std::array<double, 2>> curve;
+    static const double kPreSteps[] = {4.0, 2.0, 1.0, 0.5};
+    for (double step : kPreSteps) {
+      double postDb = NAN;
+      for (bool pre : {false, true}) {
+        gpu::RenderParams p = base;
+        p.mode = mode;
+        p.stepVoxels = step;
+        p.preintegrated = pre;
+        const std::string setting = "step " + stepName(step) + (pre ? ", pre-integrated" : ", post-classified") +
+                                    (step == kDefaultStep && !pre ? " (default)" : "");
+        gpu::Image img = gpu::renderReference(v, tf, gradientMax, p);
+        double ms = medianMs([&] { img = gpu::renderReference(v, tf, gradientMax, p); });
+        const double db = gpu::psnr(img, ref);
+        rows.push_back({"preintegration " + m, setting + ", CPU", ms, "PSNR (dB, RGB) vs CPU step 0.0625", db});
+        if (pre) {
+          if (!(db > lastPre)) preMonotone = false;
+          lastPre = db;
+          if (step >= 1.0 && !(db >= postDb - 0.05)) preBetter = false;
+          curve.push_back({std::log10(std::max(ms, 1e-3)), std::isinf(db) ? 200.0 : db});
+        } else {
+          postDb = db;
+        }
+        if (gl) {
+          gpu::Image g = gl->render(p);  // warm-up: shader, table
+          ms = medianMs([&] { g = gl->render(p); });
+          rows.push_back({"preintegration " + m, setting + ", GL", ms, "PSNR (dB, RGB) vs CPU step 0.0625", gpu::psnr(g, ref)});
+        }
+      }
+    }
+    std::vector<std::string> notes{
+        "Reference: the post-classified CPU renderer at step 0.0625. The table (256 x 256, gpu/preintegration.h) is "
+        "rebuilt when the TF or the step changes; its build is in the first (warm-up) frame, not in the times.",
+        std::string("Pre-integrated PSNR monotone (rises as the step falls): ") + (preMonotone ? "yes" : "NO"),
+        std::string("Pre-integrated at least as good as post-classified at steps >= 1 (0.05 dB slack): ") +
+            (preBetter ? "yes" : "NO")};
+    if (auto b = bend(curve)) notes.push_back("Bend of the pre-integrated CPU curve: step " + stepName(kPreSteps[*b]) + ".");
+    if (!gl) notes.push_back(glNote);
+    report.table("preintegration " + m, "Pre-integrated vs post-classified TF, " + m, rows, notes);
+  }
 
   if (!a.plot.empty()) {
     writePlot(a.plot, plotSeries, report.rows(), a.scan.path);
