@@ -101,3 +101,19 @@ TEST(InfoCommand, QuantizeReportsTheErrorAndKeepsTheRange) {
   const auto back = infoJson(tmp.file("q.vdb"));
   EXPECT_NEAR(back["max"].get<double>(), exact["max"].get<double>(), step);
 }
+
+// The levels of detail the GL raycaster can fall back to: level 0 is the scan, each next one
+// halves the dims (rounded up), down to one brick of 32^3.
+TEST(InfoCommand, PrintsTheLevelsOfDetail) {
+  if (!fileExists(kEngine)) GTEST_SKIP() << "no shared data";
+  const nlohmann::json j = infoJson(kEngine);
+  ASSERT_TRUE(j.contains("levels"));
+  const auto& l = j["levels"];
+  ASSERT_EQ(l.size(), 4u);
+  EXPECT_EQ(l[0]["dims"], nlohmann::json({256, 256, 128}));
+  EXPECT_EQ(l[0]["bricks_32"], 8 * 8 * 4);
+  EXPECT_EQ(l[1]["dims"], nlohmann::json({128, 128, 64}));
+  EXPECT_EQ(l[3]["dims"], nlohmann::json({32, 32, 16}));
+  EXPECT_EQ(l[3]["bricks_32"], 1);
+  EXPECT_EQ(l[0]["cached"], true);
+}

@@ -3,14 +3,38 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "sparse/lod_cache.h"
+#include "sparse/lod_level.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/scan_options.h"
 
 namespace ctvdb::cli {
 namespace {
+
+// The GL raycaster's levels of detail (sparse/lod_level.h) in bricks of 32^3, and whether each
+// coarser level is in the cache already (sparse/lod_cache.h).
+bool levelCached(const sparse::Volume& v, const sparse::ScanCache& cache, int level) {
+  if (level == 0) return true;
+  if (!cache.enabled()) return false;
+  std::error_code ec;
+  for (const auto& p : sparse::lodCachePaths(v, level))
+    if (std::filesystem::is_regular_file(p, ec)) return true;
+  return false;
+}
+
+nlohmann::json levelsJson(const sparse::Volume& v, const sparse::ScanCache& cache) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto& l : sparse::lodLevels(v.scan().dims))
+    levels.push_back({{"level", l.level},
+                      {"dims", {l.dims[0], l.dims[1], l.dims[2]}},
+                      {"bricks_32", l.bricks},
+                      {"cached", levelCached(v, cache, l.level)}});
+  return levels;
+}
 
 nlohmann::json infoJson(const sparse::Volume& v) {
   const auto& info = v.info();
@@ -50,6 +74,18 @@ std::string megabytes(std::int64_t bytes) {
   return buf;
 }
 
+void printLevels(const sparse::Volume& v, const sparse::ScanCache& cache) {
+  std::string line;
+  for (const auto& l : sparse::lodLevels(v.scan().dims)) {
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "%s%d: %lldx%lldx%lld (%lld bricks%s)", line.empty() ? "" : ", ", l.level,
+                  (long long)l.dims[0], (long long)l.dims[1], (long long)l.dims[2], (long long)l.bricks,
+                  l.level > 0 && levelCached(v, cache, l.level) ? ", cached" : "");
+    line += buf;
+  }
+  std::printf("levels       %s (GL levels of detail, bricks of 32^3)\n", line.c_str());
+}
+
 void printHuman(const sparse::Volume& v) {
   const auto& info = v.info();
   const auto& s = info.scan;
@@ -83,8 +119,15 @@ void addInfoCommand(CLI::App& app) {
   cmd->add_flag("--json", *json, "Print one JSON object");
   cmd->callback([args, json] {
     const sparse::Volume v = loadVolume(*args);
-    if (*json) std::cout << infoJson(v).dump(2) << std::endl;
-    else printHuman(v);
+    const sparse::ScanCache cache = scanCache(*args);
+    if (*json) {
+      nlohmann::json j = infoJson(v);
+      j["levels"] = levelsJson(v, cache);
+      std::cout << j.dump(2) << std::endl;
+    } else {
+      printHuman(v);
+      printLevels(v, cache);
+    }
   });
 }
 
