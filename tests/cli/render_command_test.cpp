@@ -177,3 +177,30 @@ TEST(RenderCommand, LhAndFsGlMatchTheReference) {
 }
 
 }  // namespace
+
+// --gradient, --preintegrated and --atlas-budget-mb: the GL picture matches the reference with the
+// same knobs, the budget line names the levels shown, and bad combinations are refused.
+TEST(RenderCommand, GradientPreintegrationAndAtlasBudget) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  const std::string common = scan + " --size 48 40 --camera 30 20 1.8";
+  for (const std::string knobs : {"--mode dvr-shaded --gradient sobel", "--mode dvr --preintegrated --step 2"}) {
+    const RunResult ref = runCtvdb("render " + common + " " + knobs + " --reference --out " + dir.file("ref.png"));
+    ASSERT_EQ(ref.exitCode, 0) << ref.err;
+    const RunResult gl = runCtvdb("render " + common + " " + knobs + " --out " + dir.file("gl.png"));
+    if (gl.exitCode != 0 && gl.err.find("OpenGL 4.5 unavailable") != std::string::npos) GTEST_SKIP() << gl.err;
+    ASSERT_EQ(gl.exitCode, 0) << gl.err;
+    EXPECT_GE(psnrRgb(ctvdb::io::readPng(dir.file("ref.png")), ctvdb::io::readPng(dir.file("gl.png"))), 40.0) << knobs;
+  }
+  const RunResult d = runCtvdb("render " + scan + " --mode dvr-shaded --gradient sobel --dump-shader");
+  EXPECT_NE(d.out.find("unit: gradient_sobel.glsl"), std::string::npos);
+  // A budget of one brick slot: the whole scan at a coarser level.
+  const RunResult small = runCtvdb("render " + common + " --mode dvr-shaded --atlas-budget-mb 0.01 --out " + dir.file("b.png"));
+  ASSERT_EQ(small.exitCode, 0) << small.err;
+  EXPECT_NE(small.err.find("atlas budget: 0.0 MB (--atlas-budget-mb"), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("at level 1"), std::string::npos) << small.err;
+  EXPECT_EQ(small.err.find("at level 0"), std::string::npos) << small.err;
+  EXPECT_NE(runCtvdb("render " + scan + " --mode iso --preintegrated --out " + dir.file("x.png")).exitCode, 0);
+  EXPECT_NE(runCtvdb("render " + scan + " --gradient prewitt --out " + dir.file("x.png")).exitCode, 0);
+  EXPECT_NE(runCtvdb("render " + scan + " --atlas-budget-mb 0 --out " + dir.file("x.png")).exitCode, 0);
+}
