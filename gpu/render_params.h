@@ -56,7 +56,8 @@
 //   density linear along the segment; looked up bilinearly at (front, back) normalized densities,
 //   entry i at i/255 on each axis like the 1D table. The table's colour is premultiplied and its
 //   opacity already accounts for the step, so there is no opacity correction. dvr-shaded: colour
-//   = C * (ka + kd d) + a * ks d^shininess (Phong of the premultiplied colour, d as below).
+//   = C * (ka + kd d) + a * ks d^shininess (Phong of the premultiplied colour, d as below), with
+//   the gradient at the segment's midpoint (at the sample for the first segment of a run).
 // - The frame is composited over `background`, written RGBA8, top row first.
 #pragma once
 #include <array>

@@ -152,6 +152,17 @@ void main() {
 #ifdef USE_PREINTEGRATION
       float tBack = normalizedDensity(texel);
       vec4 c = classifySegment(prevValid ? tPrev : tBack, tBack);
+      // Shading takes the gradient at the segment's midpoint (its own brick: rarely another one).
+      vec3 pShade = p;
+      Brick bShade = b;
+      if (prevValid) {
+        pShade = p - (0.5 * uStep) * d;
+        bShade = brickAt(pShade);
+        if (!bShade.resident) {
+          pShade = p;
+          bShade = b;
+        }
+      }
       tPrev = tBack;
       prevValid = true;
 #else
@@ -162,7 +173,11 @@ void main() {
       vec3 n;
       bool inLayer;
       float gradientLength;
+#ifdef USE_PREINTEGRATION
+      bool hasNormal = shadingNormal(bShade, pShade, t, t0, entryAxis, entrySign, n, inLayer, gradientLength);
+#else
       bool hasNormal = shadingNormal(b, p, t, t0, entryAxis, entrySign, n, inLayer, gradientLength);
+#endif
 #ifdef MODE_GM_MODULATED
       if (!inLayer) c.a *= min(1.0, gradientLength * uGradientMaxInv);
       if (!(c.a > 0.0)) continue;
