@@ -1,5 +1,6 @@
 // `ctvdb bench accuracy`: the tables name their error measures, the step table's PSNR rises as
-// the step falls, the unimplemented knobs say so, and --plot writes the PNG and the CSV.
+// the step falls (post-classified and pre-integrated), each gradient operator is closest to its
+// own reference, and --plot writes the PNG and the CSV.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,7 +70,7 @@ TEST(AccuracyBench, TablesMonotoneStepAndPlot) {
                             "### LH step x max steps", "### Gradient operator", "### Pre-integrated vs post-classified"})
     EXPECT_NE(r.out.find(title), std::string::npos) << title << "\n" << r.out;
   EXPECT_NE(r.out.find("| setting | time (ms, median of 3) | error measure | error |"), std::string::npos);
-  EXPECT_NE(r.out.find("| not implemented |"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("not implemented"), std::string::npos) << r.out;
 
   for (const char* mode : {"Sampling step, dvr-shaded", "Sampling step, dvr"}) {
     const auto db = column(r.out, mode, ", CPU", "PSNR (dB, RGB) vs CPU step 0.0625");
@@ -86,13 +87,33 @@ TEST(AccuracyBench, TablesMonotoneStepAndPlot) {
   const auto lh = column(r.out, "LH step x max steps", "", "mean abs(LH - ref LH) (% of range)");
   EXPECT_EQ(lh.size(), 9u) << r.out;
 
+  // Gradient operator: central then Sobel, each against both references.
+  const std::string gradient = "Gradient operator (central differences vs 3x3x3 Sobel), dvr-shaded, step 1";
+  const auto vsCentral = column(r.out, gradient, ", CPU", "PSNR (dB, RGB) vs CPU central");
+  const auto vsSobel = column(r.out, gradient, ", CPU", "PSNR (dB, RGB) vs CPU sobel");
+  ASSERT_EQ(vsCentral.size(), 2u) << r.out;
+  ASSERT_EQ(vsSobel.size(), 2u) << r.out;
+  EXPECT_GT(vsCentral[0], vsCentral[1]) << r.out;  // central is closer to the central reference
+  EXPECT_GT(vsSobel[1], vsSobel[0]) << r.out;      // Sobel to the Sobel one
+  // Pre-integration: steps 4 2 1 0.5, the PSNR rising as the step falls.
+  for (const char* mode : {"dvr", "dvr-shaded"}) {
+    const std::string title = std::string("Pre-integrated vs post-classified TF, ") + mode;
+    const auto pre = column(r.out, title, "pre-integrated, CPU", "PSNR (dB, RGB) vs CPU step 0.0625");
+    const auto post = column(r.out, title, "post-classified, CPU", "PSNR (dB, RGB) vs CPU step 0.0625");
+    const auto postDefault = column(r.out, title, "post-classified (default), CPU", "PSNR (dB, RGB) vs CPU step 0.0625");
+    ASSERT_EQ(pre.size(), 4u) << mode << "\n" << r.out;
+    EXPECT_EQ(post.size() + postDefault.size(), 4u) << mode;
+    for (std::size_t i = 1; i < pre.size(); ++i) EXPECT_GT(pre[i], pre[i - 1]) << mode << " row " << i;
+  }
+
   const auto png = readBytes(tmp.file("acc_step.png"));
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png[1], 'P');
   const std::string csv = readText(tmp.file("acc_accuracy.csv"));
   EXPECT_NE(csv.find("knob,setting,time_ms,error_measure,error"), std::string::npos);
   EXPECT_NE(csv.find("PSNR (dB, RGB) vs CPU step 0.0625"), std::string::npos);
-  EXPECT_NE(csv.find("not implemented"), std::string::npos);
+  EXPECT_NE(csv.find("pre-integrated"), std::string::npos);
+  EXPECT_NE(csv.find("sobel"), std::string::npos);
   EXPECT_TRUE(fileExists(tmp.file("acc_step_legend.txt")));
 }
 
