@@ -61,8 +61,8 @@ target_link_libraries(ctvdb_cli PUBLIC ctvdb_gpu ctvdb_sparse CLI11::CLI11)
 # ui/panel: the viewer's interaction model (TF canvases, snapping, hotkeys, camera, input
 # scripts, sessions). Plain C++: no ImGui, no GL, so its tests run anywhere.
 file(GLOB CTVDB_PANEL_SOURCES CONFIGURE_DEPENDS ui/panel/*.cpp)
-add_library(ctvdb_panel STATIC ${CTVDB_PANEL_SOURCES} ui/panel/panel_library.cpp)
-target_link_libraries(ctvdb_panel PUBLIC ctvdb_io)
+add_library(ctvdb_panel STATIC ${CTVDB_PANEL_SOURCES})
+target_link_libraries(ctvdb_panel PUBLIC ctvdb_gpu ctvdb_sparse ctvdb_io)
 
 # ui/viewer: the Dear ImGui desktop viewer (`ctvdb view`), on GLFW and the gpu/ renderer.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)

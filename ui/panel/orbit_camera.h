@@ -1,0 +1,70 @@
+// Orbit, pan and zoom of the 3D view as a model over gpu::Camera (render_params.h): the camera
+// orbits the volume box's centre at `distance` box diagonals; azimuth about +Z from +X, elevation
+// from the XY plane. No GL.
+//
+// Input is in fractions of the 3D view (u right, v down, 0..1), so the result does not depend on
+// the window size:
+//   orbit drag (left button): azimuth -= du * kDegreesPerView, elevation += dv * kDegreesPerView,
+//     elevation clamped to [-kMaxElevation, kMaxElevation];
+//   pan drag (right or middle button, or Shift + left): the look-at point moves so that the point
+//     under the cursor at the target's depth follows the cursor;
+//   wheel: distance *= kZoomStep^(-steps) (steps > 0 zooms in), clamped to [kMinDistance, kMaxDistance].
+// The pan is the look-at point's offset `target()` from the box centre, in index-voxel units
+// (voxel (i,j,k) is at i,j,k; the box centre at (dims - 1) / 2). gpu::Camera has no such field
+// yet: the renderer orbits the box centre, so until it gains one the app either ignores the pan or
+// applies it itself; `lookAtIndex` goes to a point (a pore's centroidIndex) by setting the target.
+#pragma once
+#include <array>
+
+#include "gpu/render_params.h"
+#include "io/scan_info.h"
+
+namespace ctvdb::panel {
+
+enum class CameraDrag { None, Orbit, Pan };
+
+class OrbitCamera {
+ public:
+  static constexpr double kDegreesPerView = 180.0;  // a drag across the whole view
+  static constexpr double kMaxElevation = 89.0;
+  static constexpr double kZoomStep = 1.1;
+  static constexpr double kMinDistance = 0.05, kMaxDistance = 20.0;
+
+  OrbitCamera() = default;
+  explicit OrbitCamera(const io::ScanInfo& scan) : scan_(scan) {}
+
+  void setScan(const io::ScanInfo& scan) { scan_ = scan; }
+  const gpu::Camera& camera() const { return camera_; }
+  void setCamera(const gpu::Camera& camera);  // clamps elevation and distance
+  const std::array<double, 3>& target() const { return target_; }
+  void setTarget(const std::array<double, 3>& offsetIndex) { target_ = offsetIndex; ++version_; }
+  // The look-at point in index space: box centre + target().
+  std::array<double, 3> lookAtIndex() const;
+  // Looks at index-space point p (target = p - centre); distance *= 1 unless `distance` > 0 is given.
+  void lookAtIndex(const std::array<double, 3>& p, double distance = 0.0);
+  // Back to the default camera (gpu::Camera{}) and no pan.
+  void reset();
+  // Incremented on every change (the app restarts progressive refinement on it).
+  unsigned long version() const { return version_; }
+
+  // aspect: the view's width / height (pan needs it).
+  void beginDrag(CameraDrag kind, double u, double v);
+  void drag(double u, double v, double aspect);
+  void endDrag() { dragKind_ = CameraDrag::None; }
+  CameraDrag dragging() const { return dragKind_; }
+  void wheel(double steps);
+
+  // Direct manipulation, the same maths as the drags.
+  void orbit(double du, double dv);
+  void pan(double du, double dv, double aspect);
+
+ private:
+  io::ScanInfo scan_;
+  gpu::Camera camera_;
+  std::array<double, 3> target_{0, 0, 0};
+  CameraDrag dragKind_ = CameraDrag::None;
+  double lastU_ = 0, lastV_ = 0;
+  unsigned long version_ = 0;
+};
+
+}  // namespace ctvdb::panel

@@ -1,0 +1,91 @@
+// A viewer session: the scan (path and load options), the 1D TF, the three 2D TFs (one per 2D mode),
+// the 2D mode, the render mode and quality knobs, the camera (with its pan), the clip box and the
+// histogram display. Saved as a documented JSON text file (nlohmann::json), written atomically.
+//
+// The format (version 1; every key but "ctvdb-session" and "scan.path" is optional and defaults
+// to the value shown, so a hand-written session may be short; unknown keys are ignored):
+//   {
+//     "ctvdb-session": 1,                       // the format version; a newer one is refused
+//     "scan": { "path": "part.mhd",             // relative: to the session file's folder
+//               "dims": [], "type": "", "spacing": [], "endian": "little", "header_bytes": 0,
+//                                              // raw options, as the CLI's --dims --type ...
+//               "air": null, "no_cache": false, "quantize": false },
+//     "render": { "mode": "dvr-shaded",         // gpu::toString(RenderMode)
+//                 "step": 1.0, "coarse_step": 4.0,   // full step; step while the camera moves
+//                 "early_termination": 0.98, "jitter": false, "jitter_seed": 1,
+//                 "iso_value": 0.0, "iso_refinement": 8, "skipping": true,
+//                 "background": [0, 0, 0, 1],
+//                 "light": { "ka": 0.25, "kd": 0.75, "ks": 0.35, "shininess": 24 } },
+//     "camera": { "azimuth": 35, "elevation": 25, "distance": 1.6, "fov_y": 35,
+//                 "target": [0, 0, 0] },        // pan: offset from the box centre, index voxels
+//     "clip": { "enabled": false, "min": [0,0,0], "max": [0,0,0], "layer": 0, "illuminated": true },
+//     "tf1d": { "space": "normalized",          // or "values"
+//               "points": [ [x, r, g, b, a], ... ] },   // as the .tf1d format, colours 0..1
+//     "tf2d_mode": "gm",                        // "gm", "lh" or "fs"
+//     "tf2d": { "gm": [ WIDGET, ... ], "lh": [ ... ], "fs": [ ... ] },   // bottom widget first
+//     "histogram": { "colour": false, "cap_fraction": 0 }
+//   }
+//   WIDGET: { "kind": "solid"|"peak"|"gauss"|"free", "x": X, "y": Y, "w": W, "h": H,
+//             "rgba": [r, g, b, a] }     // solid, peak, gauss; colours 0..1, box as .tf2d
+//         or "rgba": [[r,g,b,a] x 4]     // free: upper-left, upper-right, lower-right, lower-left
+// Numbers are written with full precision, so a session reads back exactly.
+//
+// Errors: io::InputError(file, problem) for a missing or unreadable file, broken JSON ("line L,
+// column C: ..."), a missing or newer version, a missing scan path, or a value of the wrong type or
+// out of range (the problem names the key, e.g. "camera.distance: must be a number > 0");
+// io::OutputError when it cannot be written (an earlier file stays intact).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gpu/render_params.h"
+#include "io/transfer_function_1d.h"
+#include "io/transfer_function_2d.h"
+#include "ui/panel/histogram_view.h"
+#include "ui/panel/tf2d_mode.h"
+
+namespace ctvdb::panel {
+
+inline constexpr int kSessionVersion = 1;
+
+struct SessionScan {
+  std::string path;
+  std::vector<std::int64_t> dims;  // empty: from the file
+  std::string type;                // "": from the file
+  std::vector<double> spacing;     // empty: from the file
+  std::string endian = "little";
+  std::int64_t headerBytes = 0;
+  std::optional<double> air;
+  bool noCache = false;
+  bool quantize = false;
+  bool operator==(const SessionScan& o) const;
+};
+
+struct Session {
+  SessionScan scan;
+  // mode, stepVoxels, earlyTermination, jitter, jitterSeed, isoValue, isoRefinement, skipping,
+  // camera, clip, light, background. width and height are the window's business: not saved.
+  gpu::RenderParams render;
+  double coarseStep = 4.0;                  // progressive refinement's step while moving
+  std::array<double, 3> cameraTarget{0, 0, 0};
+  io::TransferFunction1D tf1d;
+  Tf2dMode tf2dMode = Tf2dMode::GradientMagnitude;
+  std::array<io::TransferFunction2D, kTf2dModeCount> tf2d;  // indexed by Tf2dMode
+  HistogramViewOptions histogram;
+
+  bool operator==(const Session& o) const;  // every saved field
+};
+
+std::string formatSession(const Session& session);
+// nameForErrors: the file, for messages.
+Session parseSession(const std::string& text, const std::string& nameForErrors);
+void writeSession(const std::string& path, const Session& session);  // atomic
+Session readSession(const std::string& path);
+// The scan path of a session read from sessionPath: a relative one is taken from the session
+// file's folder.
+std::string resolveScanPath(const Session& session, const std::string& sessionPath);
+
+}  // namespace ctvdb::panel
