@@ -12,5 +12,6 @@ void addLhCommand(CLI::App& app);
 void addPoresCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addTf2dCommand(CLI::App& app);
+void addViewCommand(CLI::App& app);  // ui/viewer/view_command.cpp
 
 }  // namespace ctvdb::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   ctvdb::cli::addPoresCommand(app);
   ctvdb::cli::addRenderCommand(app);
   ctvdb::cli::addTf2dCommand(app);
+  ctvdb::cli::addViewCommand(app);
   ctvdb::bench::addBenchCommands(app);
   try {
     app.parse(argc, argv);

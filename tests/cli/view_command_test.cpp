@@ -1,0 +1,197 @@
+// `ctvdb view` under Xvfb: scripted runs through the same input handlers as real input, checked
+// by the state they leave (the saved session, --dump-state) and by the screenshot (the rendered
+// part in the 3D view's rectangle, the panels around it). Skips only where xvfb-run is missing.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+
+#include "io/png_writer.h"
+#include "io/transfer_function_2d.h"
+#include "tests/test_support.h"
+
+using namespace ctvdb::test;
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  std::string err;
+};
+
+bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+// Runs `ctvdb ARGS` on a private X server.
+Run runUnderXvfb(const std::string& args, const TempDir& dir) {
+  const std::string err = dir.file("stderr.txt");
+  const std::string cmd = std::string("env CTVDB_QUIET=1 LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1600x1000x24' ") +
+                          CTVDB_EXE + " " + args + " >/dev/null 2>" + err;
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = readText(err);
+  return r;
+}
+
+json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// Pixels inside rect [x, y, w, h] (window pixels) that differ from the raycaster's black background.
+double nonBackgroundFraction(const ctvdb::io::RgbImage& image, const json& rect) {
+  const int x0 = rect[0].get<int>() + 2, y0 = rect[1].get<int>() + 24, x1 = x0 + rect[2].get<int>() - 4,
+            y1 = rect[1].get<int>() + rect[3].get<int>() - 2;  // below the fps line
+  long long lit = 0, all = 0;
+  for (int y = std::max(0, y0); y < std::min(image.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x) {
+      const std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
+      ++all;
+      if (p[0] + p[1] + p[2] > 30) ++lit;
+    }
+  return all ? double(lit) / all : 0.0;
+}
+
+class ViewCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const std::string cmd = std::string("env CTVDB_QUIET=1 ") + CTVDB_EXE + " phantom " + dir_->file("part.mhd") +
+                            " --dims 64 64 64 >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  }
+  static std::string scan() { return dir_->file("part.mhd"); }
+  static TempDir* dir_;
+};
+TempDir* ViewCommand::dir_ = nullptr;
+
+TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
+  TempDir dir;
+  // Ctrl+1..4 pick the tool (A.5), left clicks on empty canvas place it, the wheel sets the alpha of
+  // the last widget, Alt+2 / Alt+1 switch the mode, Shift-drag moves without snapping.
+  writeText(dir.file("script.txt"),
+            "wait 2\n"
+            "key ctrl+1\n"
+            "tf2d click left 150 240      # solid over the material, low gradient\n"
+            "tf2d drag left 150 240 150 236 4\n"
+            "key ctrl+3\n"
+            "tf2d click left 40 40        # gauss\n"
+            "key ctrl+2\n"
+            "tf2d click left 110 120      # peak\n"
+            "key ctrl+4\n"
+            "tf2d click left 200 60       # free\n"
+            "tf2d wheel 200 60 -2         # the free widget's alpha: 1 - 2 * 0.05\n"
+            "key alt+2\n"
+            "wait 3\n"
+            "key alt+1\n"
+            "key ctrl+h\n"
+            "ui save-session " + dir.file("session.json") + "\n");
+  const Run r = runUnderXvfb(scan() + " --size 960x680 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+                                 dir.file("shot.png") + " --dump-state " + dir.file("state.json"),
+                             dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+
+  const json session = readJson(dir.file("session.json"));
+  EXPECT_EQ(session["tf2d_mode"], "gm");
+  EXPECT_EQ(session["render"]["mode"], "gm2d");
+  const json& widgets = session["tf2d"]["gm"];
+  ASSERT_EQ(widgets.size(), 4u) << widgets.dump();
+  EXPECT_EQ(widgets[0]["kind"], "solid");
+  EXPECT_EQ(widgets[1]["kind"], "gauss");
+  EXPECT_EQ(widgets[2]["kind"], "peak");
+  EXPECT_EQ(widgets[3]["kind"], "free");
+  // Placed centred on the clicks (32 x 32 canvas units); the solid was dragged up by 4.
+  EXPECT_NEAR(widgets[1]["x"].get<double>() + widgets[1]["w"].get<double>() / 2, 40.0, 1.0);
+  EXPECT_NEAR(widgets[1]["y"].get<double>() + widgets[1]["h"].get<double>() / 2, 40.0, 1.0);
+  EXPECT_NEAR(widgets[2]["x"].get<double>() + widgets[2]["w"].get<double>() / 2, 110.0, 1.0);
+  EXPECT_LT(widgets[0]["y"].get<double>(), 256.0 - 32.0 - 0.5);  // moved up from the bottom clamp
+  for (const auto& corner : widgets[3]["rgba"]) EXPECT_NEAR(corner[3].get<double>(), 0.9, 1e-9);
+  EXPECT_TRUE(session["tf2d"]["lh"].empty());  // the LH panel kept its own (empty) function
+
+  const json state = readJson(dir.file("state.json"));
+  EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
+  EXPECT_TRUE(state["help_lines"].get<bool>());
+  EXPECT_EQ(state["tf2d_mode"], "gm");
+
+  const auto shot = ctvdb::io::readPng(dir.file("shot.png"));
+  EXPECT_EQ(shot.width, 960);
+  EXPECT_EQ(shot.height, 680);
+  // The part in the 3D view, and the panels: the 2D canvas shows the histogram and widgets.
+  EXPECT_GT(nonBackgroundFraction(shot, state["rects"]["view"]), 0.03);
+  EXPECT_GT(nonBackgroundFraction(shot, state["rects"]["tf2d"]), 0.05);
+}
+
+TEST_F(ViewCommand, BrokenTf2dShowsAnErrorAndKeepsTheState) {
+  TempDir dir;
+  writeText(dir.file("broken.tf2d"), "transfer function definition.2D :\nnode: type: 2 7 color: 1 2 3\n");
+  writeText(dir.file("script.txt"),
+            "tf2d click left 100 100\n"
+            "ui load-tf2d " + dir.file("broken.tf2d") + "\n"
+            "ui load-session " + dir.file("missing-session.json") + "\n"
+            "tf2d click left 200 200\n");
+  const Run r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+                                 dir.file("shot.png") + " --dump-state " + dir.file("state.json"),
+                             dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json state = readJson(dir.file("state.json"));
+  ASSERT_EQ(state["errors"].size(), 2u) << state["errors"].dump();
+  EXPECT_NE(state["errors"][0].get<std::string>().find("broken.tf2d: line 2"), std::string::npos) << state["errors"][0];
+  EXPECT_NE(state["errors"][1].get<std::string>().find("missing-session.json"), std::string::npos);
+  // Both widgets are there: the broken file changed nothing, and the viewer kept going.
+  const auto tf = ctvdb::io::parseTransferFunction2D(state["tf2d"]["gm"].get<std::string>(), "state");
+  ASSERT_EQ(tf.widgets.size(), 2u);
+  EXPECT_NEAR(tf.widgets[0].x + tf.widgets[0].w / 2, 100.0, 1.0);
+  EXPECT_EQ(state["scan"], scan());
+  EXPECT_TRUE(ctvdb::io::readPng(dir.file("shot.png")).width == 800);
+}
+
+TEST_F(ViewCommand, AScanThatFailsToLoadShowsAnError) {
+  TempDir dir;
+  writeText(dir.file("bad.mhd"), "NDims = 3\nDimSize = 10 10 10\nElementType = MET_USHORT\nElementDataFile = none.raw\n");
+  const Run r = runUnderXvfb(dir.file("bad.mhd") + " --size 640x480 --screenshot " + dir.file("shot.png") + " --dump-state " +
+                                 dir.file("state.json"),
+                             dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json state = readJson(dir.file("state.json"));
+  ASSERT_FALSE(state["errors"].empty());
+  EXPECT_NE(state["errors"][0].get<std::string>().find("bad.mhd"), std::string::npos) << state["errors"][0];
+  EXPECT_EQ(state["scan"], "");
+  EXPECT_EQ(ctvdb::io::readPng(dir.file("shot.png")).height, 480);
+}
+
+TEST_F(ViewCommand, PoresTableGoesToAPoreAndExports) {
+  TempDir dir;
+  writeText(dir.file("script.txt"),
+            "ui feature-size\n"
+            "ui wait-jobs\n"
+            "ui select-pore 0\n"
+            "ui export-pores " + dir.file("pores.vdb") + " " + dir.file("pores.csv") + "\n");
+  const Run r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+                                 dir.file("shot.png") + " --dump-state " + dir.file("state.json") + " --frame-stats " +
+                                 dir.file("frames.json"),
+                             dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json state = readJson(dir.file("state.json"));
+  EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
+  ASSERT_GT(state["pores"].get<int>(), 0);
+  EXPECT_GT(state["selected_pore"].get<int>(), 0);
+  EXPECT_TRUE(state["clip"]["enabled"].get<bool>());  // cut open around the pore
+  EXPECT_NE(readText(dir.file("pores.csv")).find("id,voxels"), std::string::npos);
+  EXPECT_GT(readText(dir.file("pores.vdb")).size(), 100u);
+  const json frames = readJson(dir.file("frames.json"));
+  EXPECT_GT(frames["first_image_s"].get<double>(), 0.0);
+  EXPECT_GT(frames["frames"]["count"].get<int>(), 0);
+}
+
+}  // namespace

@@ -1,0 +1,40 @@
+// What `ctvdb view --frame-stats FILE.json` measures (the targets live here, never in a
+// timed test): the time from start to the first complete image, and every frame's time on the UI
+// thread, split by whether preprocessing was running meanwhile and whether the frame drew at the
+// coarse (moving) or the full step. No ImGui, no GL.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace ctvdb::viewer {
+
+struct FrameRecord {
+  double ms = 0.0;          // the UI thread's whole frame: input, panels, raycast, ImGui draw, swap
+  double renderMs = 0.0;    // of which the raycaster's draw and read-back (0 when the image was kept)
+  bool jobsRunning = false; // a background job was running during the frame
+  bool lhRunning = false;   // the LH job in particular
+  bool coarse = false;      // drawn at the coarse step (camera moving)
+  bool rendered = false;    // the 3D view was redrawn this frame
+};
+
+class FrameStats {
+ public:
+  void add(const FrameRecord& r) { frames_.push_back(r); }
+  void setFirstImage(double seconds) {
+    if (firstImageSeconds_ < 0) firstImageSeconds_ = seconds;
+  }
+  void setScanLoad(double seconds) { scanLoadSeconds_ = seconds; }
+  double firstImageSeconds() const { return firstImageSeconds_; }
+  const std::vector<FrameRecord>& frames() const { return frames_; }
+  // The JSON document: summaries (count, mean, median, p95, max) for all frames, the frames while
+  // any job ran, while LH ran, and the coarse and full renders; the first-image time; the device.
+  std::string json(const std::string& device, const std::string& scan) const;
+  void write(const std::string& path, const std::string& device, const std::string& scan) const;  // atomic
+
+ private:
+  std::vector<FrameRecord> frames_;
+  double firstImageSeconds_ = -1.0;
+  double scanLoadSeconds_ = -1.0;
+};
+
+}  // namespace ctvdb::viewer

@@ -1,0 +1,113 @@
+#include "ui/viewer/preprocessing.h"
+
+#include <chrono>
+
+#include "sparse/load_scan.h"
+
+namespace ctvdb::viewer {
+namespace {
+
+const char* kindName(Preprocessing::Kind kind) {
+  switch (kind) {
+    case Preprocessing::Kind::Load: return "loading";
+    case Preprocessing::Kind::Lh: return "LH values";
+    case Preprocessing::Kind::FeatureSize: return "feature size";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void Preprocessing::startLoad(const cli::ScanArgs& args) {
+  load_.reset();  // cancels and joins a load already running
+  auto result = std::make_shared<LoadedScan>();
+  result->args = args;
+  pendingScan_ = result;
+  load_ = std::make_unique<BackgroundJob>("Loading " + args.path, [result](io::Interrupter& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    result->volume = sparse::loadScan(result->args.path, cli::loadOptions(result->args), &progress);
+    result->analysis = sparse::analyzeScan(result->volume, cli::scanCache(result->args), &progress);
+    result->poreSettings =
+        sparse::derivePoreSettings(result->analysis.histograms, result->volume.scan().voxelCount());
+    result->poreSettings.features.maxSize =
+        std::max(result->poreSettings.features.maxSize, result->poreSettings.features.minSize);
+    result->loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+}
+
+void Preprocessing::startLh() {
+  if (!scan_ || lh_ || lhJob_) return;
+  auto scan = scan_;
+  auto result = std::make_shared<LhResult>();
+  pendingLh_ = result;
+  lhJob_ = std::make_unique<BackgroundJob>("LH values", [scan, result](io::Interrupter& progress) {
+    result->lh = sparse::computeLh(scan->volume, sparse::LhOptions{}, &progress, &scan->analysis.histograms);
+    result->pair = gpu::denseLhPair(result->lh);
+  });
+}
+
+void Preprocessing::startFeatureSize() {
+  if (!scan_ || features_ || fsJob_) return;
+  auto scan = scan_;
+  auto result = std::make_shared<FeatureResult>();
+  pendingFeatures_ = result;
+  fsJob_ = std::make_unique<BackgroundJob>("Feature size and pores", [scan, result](io::Interrupter& progress) {
+    const sparse::PoreSettings& s = scan->poreSettings;
+    result->features = sparse::computeFeatureSize(scan->volume, scan->analysis.stats, s.features, &progress);
+    result->pores = sparse::findPores(scan->volume, result->features, s.pores, &progress);
+    result->bins = gpu::denseSizeBins(result->features);
+  });
+}
+
+bool Preprocessing::running(Kind kind) const {
+  switch (kind) {
+    case Kind::Load: return load_ != nullptr;
+    case Kind::Lh: return lhJob_ != nullptr;
+    case Kind::FeatureSize: return fsJob_ != nullptr;
+  }
+  return false;
+}
+
+std::vector<BackgroundJob*> Preprocessing::jobs() {
+  std::vector<BackgroundJob*> out;
+  for (auto* job : {load_.get(), lhJob_.get(), fsJob_.get()})
+    if (job) out.push_back(job);
+  return out;
+}
+
+void Preprocessing::cancelAll() {
+  for (auto* job : jobs()) job->cancel();
+}
+
+std::vector<Preprocessing::Event> Preprocessing::poll() {
+  std::vector<Event> events;
+  auto finish = [&](std::unique_ptr<BackgroundJob>& job, Kind kind, auto onDone) {
+    if (!job || job->running()) return;
+    Event e{kind, false, {}};
+    switch (job->state()) {
+      case BackgroundJob::State::Done:
+        e.ok = true;
+        onDone();
+        e.message = std::string(kindName(kind)) + " done in " + std::to_string(job->seconds()).substr(0, 5) + " s";
+        break;
+      case BackgroundJob::State::Cancelled: e.message = std::string(kindName(kind)) + " cancelled"; break;
+      default: e.message = job->error(); break;
+    }
+    job.reset();
+    events.push_back(e);
+  };
+  finish(load_, Kind::Load, [&] {
+    // A new scan: everything derived from the old one goes, and its jobs with it.
+    lhJob_.reset();
+    fsJob_.reset();
+    lh_.reset();
+    features_.reset();
+    scan_ = std::move(pendingScan_);
+    ++generation_;
+  });
+  finish(lhJob_, Kind::Lh, [&] { lh_ = std::move(pendingLh_); });
+  finish(fsJob_, Kind::FeatureSize, [&] { features_ = std::move(pendingFeatures_); });
+  return events;
+}
+
+}  // namespace ctvdb::viewer
