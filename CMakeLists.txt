@@ -67,7 +67,7 @@ target_link_libraries(ctvdb_panel PUBLIC ctvdb_gpu ctvdb_sparse ctvdb_io)
 # ui/viewer: the Dear ImGui desktop viewer (`ctvdb view`), on GLFW and the gpu/ renderer.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 file(GLOB CTVDB_VIEWER_SOURCES CONFIGURE_DEPENDS ui/viewer/*.cpp)
-add_library(ctvdb_viewer STATIC ${CTVDB_VIEWER_SOURCES} ui/viewer/viewer_library.cpp)
+add_library(ctvdb_viewer STATIC ${CTVDB_VIEWER_SOURCES})
 target_link_libraries(ctvdb_viewer PUBLIC ctvdb_panel ctvdb_gpu ctvdb_cli PkgConfig::IMGUI)
 
 # bench/: benchmarks, run through `ctvdb bench`.

@@ -18,7 +18,7 @@ using nlohmann::json;
 
 namespace {
 
-struct Run {
+struct ViewerRun {
   int exitCode = -1;
   std::string err;
 };
@@ -26,12 +26,12 @@ struct Run {
 bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
 // Runs `ctvdb ARGS` on a private X server.
-Run runUnderXvfb(const std::string& args, const TempDir& dir) {
+ViewerRun runUnderXvfb(const std::string& args, const TempDir& dir) {
   const std::string err = dir.file("stderr.txt");
   const std::string cmd = std::string("env CTVDB_QUIET=1 LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1600x1000x24' ") +
                           CTVDB_EXE + " " + args + " >/dev/null 2>" + err;
   const int status = std::system(cmd.c_str());
-  Run r;
+  ViewerRun r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = readText(err);
   return r;
@@ -97,7 +97,7 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
             "key alt+1\n"
             "key ctrl+h\n"
             "ui save-session " + dir.file("session.json") + "\n");
-  const Run r = runUnderXvfb(scan() + " --size 960x680 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+  const ViewerRun r = runUnderXvfb(scan() + " --size 960x680 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
                                  dir.file("shot.png") + " --dump-state " + dir.file("state.json"),
                              dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -140,7 +140,7 @@ TEST_F(ViewCommand, BrokenTf2dShowsAnErrorAndKeepsTheState) {
             "ui load-tf2d " + dir.file("broken.tf2d") + "\n"
             "ui load-session " + dir.file("missing-session.json") + "\n"
             "tf2d click left 200 200\n");
-  const Run r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+  const ViewerRun r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
                                  dir.file("shot.png") + " --dump-state " + dir.file("state.json"),
                              dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -159,7 +159,7 @@ TEST_F(ViewCommand, BrokenTf2dShowsAnErrorAndKeepsTheState) {
 TEST_F(ViewCommand, AScanThatFailsToLoadShowsAnError) {
   TempDir dir;
   writeText(dir.file("bad.mhd"), "NDims = 3\nDimSize = 10 10 10\nElementType = MET_USHORT\nElementDataFile = none.raw\n");
-  const Run r = runUnderXvfb(dir.file("bad.mhd") + " --size 640x480 --screenshot " + dir.file("shot.png") + " --dump-state " +
+  const ViewerRun r = runUnderXvfb(dir.file("bad.mhd") + " --size 640x480 --screenshot " + dir.file("shot.png") + " --dump-state " +
                                  dir.file("state.json"),
                              dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -177,7 +177,7 @@ TEST_F(ViewCommand, PoresTableGoesToAPoreAndExports) {
             "ui wait-jobs\n"
             "ui select-pore 0\n"
             "ui export-pores " + dir.file("pores.vdb") + " " + dir.file("pores.csv") + "\n");
-  const Run r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
+  const ViewerRun r = runUnderXvfb(scan() + " --size 800x600 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
                                  dir.file("shot.png") + " --dump-state " + dir.file("state.json") + " --frame-stats " +
                                  dir.file("frames.json"),
                              dir);
