@@ -10,7 +10,8 @@ namespace ctvdb::panel {
 
 struct HistogramViewOptions {
   bool colour = false;      // Alt+O: colour-coded on white instead of grey on black
-  // The cap slider: counts above capFraction * (largest count) are drawn as the cap. 1 shows the
+  // The cap slider: counts above capFraction * (largest count), rounded to a whole count and at
+  // least 1, are drawn as the cap. 1 shows the
   // whole range; smaller values bring out the rare bins. <= 0: the 99th percentile of the
   // non-empty bins (sparse::histogramCap's default, as `ctvdb histogram` draws it).
   double capFraction = 0.0;

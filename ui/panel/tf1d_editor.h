@@ -11,7 +11,7 @@
 //
 // Mouse:
 //   left press on a point (|dt| <= kHitT and |dalpha| <= kHitAlpha; the nearest one wins, then the
-//   later one): a drag moves it, t clamped between its neighbours' t (points never swap) and to
+//   later one): a drag moves it by the mouse's movement since the press, t clamped between its neighbours' t (points never swap) and to
 //   [0,1], alpha to [0,1]; press and release without moving (kClickSlop) posts a colour request;
 //   left press elsewhere: adds a point at (t, alpha) with the function's colour at t (white on an
 //   empty function), selects it, and a drag that follows moves it;
@@ -77,7 +77,7 @@ class Tf1dEditor {
   int selected_ = -1;
   int drag_ = -1;
   bool moved_ = false, added_ = false;
-  Point press_;
+  Point press_, start_;  // the press, and the dragged point's (t, alpha) then
   std::optional<int> colourRequest_;
   std::uint64_t version_ = 0;
 };

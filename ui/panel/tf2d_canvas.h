@@ -217,6 +217,8 @@ class Tf2dCanvas {
   };
 
   void changed() { ++version_; }
+  // Follows selection and colour target through a reordering: newIndex[old] (-1: gone).
+  void remap(const std::vector<int>& newIndex);
   void applyDrag(const Point& p, bool shift);
   void resizeEdges(const Point& delta, bool moveX, int xEdge, bool moveY, int yEdge, bool shift);
   std::vector<Partner> sharedEdgePartners(int widget, int edge) const;
@@ -228,6 +230,7 @@ class Tf2dCanvas {
   bool helpLines_ = false;
   CanvasView view_;
   Drag drag_;
+  bool lastShift_ = false;
   std::optional<ColourRequest> colourRequest_;
   ColourRequest colourTarget_;  // the last request's target; widget -1 when none
   std::uint64_t version_ = 0;

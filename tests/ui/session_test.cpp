@@ -1,0 +1,136 @@
+// Sessions: a full round trip, defaults for a short hand-written file, and broken files.
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "tests/test_support.h"
+#include "ui/panel/session.h"
+
+namespace ctvdb::panel {
+namespace {
+
+Session fullSession() {
+  Session s;
+  s.scan.path = "scans/part 1.mhd";
+  s.scan.dims = {64, 32, 16};
+  s.scan.type = "uint16";
+  s.scan.spacing = {0.1, 0.2, 0.30000000000000004};
+  s.scan.endian = "big";
+  s.scan.headerBytes = 512;
+  s.scan.air = 1000.5;
+  s.scan.noCache = true;
+  s.scan.quantize = true;
+  s.render.mode = gpu::RenderMode::LhShaded;
+  s.render.stepVoxels = 0.37;
+  s.coarseStep = 3;
+  s.render.earlyTermination = 0.9;
+  s.render.jitter = true;
+  s.render.jitterSeed = 4000000000u;
+  s.render.isoValue = 123.456;
+  s.render.isoRefinement = 4;
+  s.render.skipping = false;
+  s.render.background = {0.1f, 0.2f, 0.3f, 1.0f};
+  s.render.light = {0.1, 0.2, 0.3, 40};
+  s.render.camera = {12.5, -33.3, 2.25, 40};
+  s.cameraTarget = {1.5, -2, 1.0 / 3.0};
+  s.render.clip = {true, {1, 2, 3}, {40, 30, 15}, 2.5, false};
+  s.tf1d = io::transferFunctionPreset("part");
+  s.tf2dMode = Tf2dMode::FeatureSize;
+  s.tf2d[0].widgets.push_back(io::Widget::make(io::WidgetKind::Peak, 10.1, 20, 30, 40, {1, 0.5, 0.25, 0.1}));
+  io::Widget free = io::Widget::make(io::WidgetKind::Free, -1, 0, 258, 256, {0, 0, 0, 0});
+  free.rgba[1] = {1, 1, 1, 1};
+  free.rgba[2] = {0.2, 0.4, 0.6, 0.8};
+  s.tf2d[1].widgets.push_back(free);
+  s.tf2d[2].widgets.push_back(io::Widget::make(io::WidgetKind::Gauss, -5, 200, 50, 70, {0, 1, 0, 1}));
+  s.tf2d[2].widgets.push_back(io::Widget::make(io::WidgetKind::Solid, 0, 0, 1, 1, {0, 0, 1, 0.5}));
+  s.histogram.colour = true;
+  s.histogram.capFraction = 0.125;
+  return s;
+}
+
+TEST(Session, RoundTripsEveryFieldExactly) {
+  test::TempDir dir;
+  const Session s = fullSession();
+  writeSession(dir.file("a.session"), s);
+  const Session back = readSession(dir.file("a.session"));
+  EXPECT_TRUE(back == s) << formatSession(back);
+  EXPECT_EQ(formatSession(back), formatSession(s));
+  // The file is the documented text format.
+  const std::string text = test::readText(dir.file("a.session"));
+  EXPECT_NE(text.find("\"ctvdb-session\": 1"), std::string::npos);
+  EXPECT_NE(text.find("\"mode\": \"lh-shaded\""), std::string::npos);
+  EXPECT_NE(text.find("\"kind\": \"free\""), std::string::npos);
+  // A changed field is noticed by ==.
+  Session other = s;
+  other.render.clip.max[1] = 31;
+  EXPECT_FALSE(other == s);
+}
+
+TEST(Session, AShortSessionTakesTheDefaults) {
+  const Session s = parseSession(R"({"ctvdb-session": 1, "scan": {"path": "x.mhd"}})", "short.json");
+  Session want;
+  want.scan.path = "x.mhd";
+  EXPECT_TRUE(s == want);
+  EXPECT_EQ(s.render.mode, gpu::RenderParams{}.mode);
+  EXPECT_TRUE(s.tf2d[0].widgets.empty());
+  // Unknown keys are ignored (forward compatible within a version).
+  EXPECT_NO_THROW(parseSession(R"({"ctvdb-session": 1, "scan": {"path": "x"}, "later": 5})", "f"));
+}
+
+TEST(Session, RelativeScanPathsAreTakenFromTheSessionsFolder) {
+  Session s;
+  s.scan.path = "part.mhd";
+  EXPECT_EQ(resolveScanPath(s, "/data/run/a.session"), "/data/run/part.mhd");
+  EXPECT_EQ(resolveScanPath(s, "a.session"), "part.mhd");
+  s.scan.path = "/abs/part.mhd";
+  EXPECT_EQ(resolveScanPath(s, "/data/run/a.session"), "/abs/part.mhd");
+}
+
+TEST(Session, BrokenSessionsNameTheFileAndTheProblem) {
+  const struct {
+    const char* text;
+    const char* fragment;
+  } cases[] = {
+      {"{\"ctvdb-session\": 1, \"scan\": ", "not a valid session"},
+      {"[1, 2]", "must be a JSON object"},
+      {R"({"scan": {"path": "x"}})", "ctvdb-session: missing"},
+      {R"({"ctvdb-session": 2, "scan": {"path": "x"}})", "newer"},
+      {R"({"ctvdb-session": "1", "scan": {"path": "x"}})", "ctvdb-session: must be"},
+      {R"({"ctvdb-session": 1})", "scan: missing"},
+      {R"({"ctvdb-session": 1, "scan": {"path": ""}})", "scan.path"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x", "dims": [1, 2]}})", "scan.dims"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x", "type": "int64"}})", "scan.type"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"mode": "xray"}})", "render.mode"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"step": 0}})", "render.step: must be a number > 0"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "camera": {"distance": "far"}})", "camera.distance"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "clip": {"min": [1, 2]}})", "clip.min"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf1d": {"points": [[0, 1, 1, 1]]}})", "tf1d.points[0]"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf1d": {"points": [[0.5, 1, 1, 1, 1], [0.2, 1, 1, 1, 1]]}})", "sorted"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d_mode": "iso"})", "tf2d_mode"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"gm": [{"kind": "blob", "x": 0, "y": 0, "w": 1, "h": 1, "rgba": [1, 1, 1, 1]}]}})", "tf2d.gm[0].kind"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"lh": [{"kind": "solid", "x": 0, "y": 0, "w": -1, "h": 1, "rgba": [1, 1, 1, 1]}]}})", "tf2d.lh[0].w"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"fs": [{"kind": "solid", "x": 0, "y": 0, "w": 1, "h": 1, "rgba": [1, 1, 2, 1]}]}})", "[0,1]"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"gm": [{"kind": "solid", "y": 0, "w": 1, "h": 1, "rgba": [1, 1, 1, 1]}]}})", "tf2d.gm[0].x: missing"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"xx": []}})", "tf2d.xx"},
+  };
+  for (const auto& c : cases) {
+    try {
+      parseSession(c.text, "broken.session");
+      ADD_FAILURE() << "no error for " << c.text;
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(e.file(), "broken.session");
+      EXPECT_NE(e.problem().find(c.fragment), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(readSession("/nonexistent/x.session"), io::InputError);
+}
+
+TEST(Session, AFailedWriteLeavesTheEarlierFile) {
+  test::TempDir dir;
+  writeSession(dir.file("a.session"), fullSession());
+  const std::string before = test::readText(dir.file("a.session"));
+  EXPECT_THROW(writeSession(dir.file("missing-folder/a.session"), fullSession()), io::OutputError);
+  EXPECT_EQ(test::readText(dir.file("a.session")), before);
+}
+
+}  // namespace
+}  // namespace ctvdb::panel

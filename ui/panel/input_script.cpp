@@ -1,0 +1,334 @@
+#include "ui/panel/input_script.h"
+
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "io/input_error.h"
+
+namespace ctvdb::panel {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Word {
+  std::string text;
+  bool quoted = false;
+};
+
+class LineError {
+ public:
+  explicit LineError(std::string what) : what_(std::move(what)) {}
+  const std::string& what() const { return what_; }
+
+ private:
+  std::string what_;
+};
+
+// Splits a line into words; '#' outside quotes ends it.
+std::vector<Word> splitWords(const std::string& line) {
+  std::vector<Word> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    const char c = line[i];
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
+    if (c == '#') break;
+    Word w;
+    if (c == '"') {
+      w.quoted = true;
+      ++i;
+      bool closed = false;
+      while (i < line.size()) {
+        const char d = line[i++];
+        if (d == '\\' && i < line.size()) {
+          w.text += line[i++];
+        } else if (d == '"') {
+          closed = true;
+          break;
+        } else {
+          w.text += d;
+        }
+      }
+      if (!closed) throw LineError("unterminated quote");
+    } else {
+      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i])) && line[i] != '#') w.text += line[i++];
+    }
+    words.push_back(std::move(w));
+  }
+  return words;
+}
+
+double number(const std::vector<Word>& words, std::size_t i, const char* what) {
+  if (i >= words.size()) throw LineError(std::string("missing ") + what);
+  const std::string& s = words[i].text;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty() || !std::isfinite(v))
+    throw LineError(std::string("expected a number for ") + what + ", got '" + s + "'");
+  return v;
+}
+
+int integer(const std::vector<Word>& words, std::size_t i, const char* what) {
+  const double v = number(words, i, what);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    throw LineError(std::string("expected a whole number for ") + what + ", got '" + words[i].text + "'");
+  return static_cast<int>(v);
+}
+
+bool parseButton(const std::string& s, MouseButton* b) {
+  const std::string n = lower(s);
+  if (n == "left") *b = MouseButton::Left;
+  else if (n == "right") *b = MouseButton::Right;
+  else if (n == "middle") *b = MouseButton::Middle;
+  else return false;
+  return true;
+}
+
+bool parseMod(const std::string& s, Mods* m) {
+  const std::string n = lower(s);
+  if (n == "shift") *m = kShift;
+  else if (n == "ctrl" || n == "control") *m = kCtrl;
+  else if (n == "alt") *m = kAlt;
+  else return false;
+  return true;
+}
+
+bool isNumber(const std::string& s) {
+  if (s.empty()) return false;
+  std::size_t used = 0;
+  try {
+    std::stod(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == s.size();
+}
+
+// Modifiers from words[i..]; every remaining word must be one, each at most once.
+Mods parseMods(const std::vector<Word>& words, std::size_t i) {
+  Mods mods = kNoMods;
+  for (; i < words.size(); ++i) {
+    Mods m;
+    if (!parseMod(words[i].text, &m)) throw LineError("unexpected '" + words[i].text + "' (modifiers: shift, ctrl, alt)");
+    if (mods & m) throw LineError("modifier '" + lower(words[i].text) + "' given twice");
+    mods |= m;
+  }
+  return mods;
+}
+
+ScriptEvent parseLine(const std::vector<Word>& words) {
+  ScriptEvent e;
+  std::size_t i = 0;
+  std::string head = lower(words[0].text);
+  if (head == "ui") {
+    if (words.size() < 2) throw LineError("'ui' needs a command name");
+    e.kind = ScriptEvent::Kind::Ui;
+    e.command = lower(words[1].text);
+    for (std::size_t k = 2; k < words.size(); ++k) e.args.push_back(words[k].text);
+    return e;
+  }
+  if (head == "tf2d" || head == "tf1d" || head == "view" || head == "window") {
+    e.target = head == "tf2d" ? ScriptTarget::Tf2d
+               : head == "tf1d" ? ScriptTarget::Tf1d
+               : head == "view" ? ScriptTarget::View
+                                : ScriptTarget::Window;
+    if (words.size() < 2) throw LineError("'" + head + "' needs an event");
+    i = 1;
+    head = lower(words[1].text);
+  }
+  const bool panel = e.target != ScriptTarget::Window;
+  const std::size_t a = i + 1;  // first argument
+  if (head == "move") {
+    e.kind = ScriptEvent::Kind::Move;
+    e.x = number(words, a, "X");
+    e.y = number(words, a + 1, "Y");
+    e.mods = parseMods(words, a + 2);
+  } else if (head == "down" || head == "up" || head == "click") {
+    e.kind = head == "down" ? ScriptEvent::Kind::Down : head == "up" ? ScriptEvent::Kind::Up : ScriptEvent::Kind::Click;
+    if (a >= words.size()) throw LineError("'" + head + "' needs a button (left, right, middle)");
+    if (!parseButton(words[a].text, &e.button)) throw LineError("unknown button '" + words[a].text + "' (left, right, middle)");
+    e.x = number(words, a + 1, "X");
+    e.y = number(words, a + 2, "Y");
+    e.mods = parseMods(words, a + 3);
+  } else if (head == "drag") {
+    e.kind = ScriptEvent::Kind::Drag;
+    if (a >= words.size()) throw LineError("'drag' needs a button (left, right, middle)");
+    if (!parseButton(words[a].text, &e.button)) throw LineError("unknown button '" + words[a].text + "' (left, right, middle)");
+    e.x = number(words, a + 1, "X0");
+    e.y = number(words, a + 2, "Y0");
+    e.x1 = number(words, a + 3, "X1");
+    e.y1 = number(words, a + 4, "Y1");
+    std::size_t k = a + 5;
+    if (k < words.size() && isNumber(words[k].text)) {
+      e.steps = integer(words, k, "STEPS");
+      if (e.steps < 1) throw LineError("STEPS must be at least 1");
+      ++k;
+    }
+    e.mods = parseMods(words, k);
+  } else if (head == "wheel") {
+    e.kind = ScriptEvent::Kind::Wheel;
+    std::size_t k = a;
+    if (panel) {
+      e.x = number(words, k, "X");
+      e.y = number(words, k + 1, "Y");
+      k += 2;
+    }
+    e.wheel = number(words, k, "DY");
+    e.mods = parseMods(words, k + 1);
+  } else if (head == "key" && !panel) {
+    e.kind = ScriptEvent::Kind::Key;
+    if (a >= words.size()) throw LineError("'key' needs a key name");
+    std::string name = words[a].text;
+    // A chord "alt+1", "ctrl+shift+s".
+    Mods chordMods = kNoMods;
+    while (true) {
+      const auto plus = name.find('+');
+      if (plus == std::string::npos || plus + 1 >= name.size()) break;
+      Mods m;
+      if (!parseMod(name.substr(0, plus), &m)) break;
+      if (chordMods & m) throw LineError("modifier given twice in '" + words[a].text + "'");
+      chordMods |= m;
+      name = name.substr(plus + 1);
+    }
+    if (!parseKey(name, &e.key)) throw LineError("unknown key '" + name + "'");
+    const Mods rest = parseMods(words, a + 1);
+    if (rest & chordMods) throw LineError("modifier given twice");
+    e.mods = chordMods | rest;
+  } else if (head == "wait" && !panel) {
+    e.kind = ScriptEvent::Kind::Wait;
+    e.frames = integer(words, a, "FRAMES");
+    if (e.frames < 0) throw LineError("FRAMES must be >= 0");
+    if (a + 1 < words.size()) throw LineError("unexpected '" + words[a + 1].text + "'");
+  } else {
+    throw LineError("unknown event '" + words[i].text + "'" +
+                    (panel ? " (move, down, up, click, drag, wheel)"
+                           : " (move, down, up, click, drag, wheel, key, wait, ui, tf2d, tf1d, view)"));
+  }
+  return e;
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+const char* buttonName(MouseButton b) {
+  switch (b) {
+    case MouseButton::Left: return "left";
+    case MouseButton::Right: return "right";
+    case MouseButton::Middle: return "middle";
+  }
+  return "?";
+}
+
+std::string quote(const std::string& s) {
+  bool plain = !s.empty();
+  for (char c : s)
+    if (std::isspace(static_cast<unsigned char>(c)) || c == '"' || c == '#' || c == '\\') plain = false;
+  if (plain) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+const char* toString(ScriptTarget target) {
+  switch (target) {
+    case ScriptTarget::Window: return "window";
+    case ScriptTarget::Tf2d: return "tf2d";
+    case ScriptTarget::Tf1d: return "tf1d";
+    case ScriptTarget::View: return "view";
+  }
+  return "?";
+}
+
+bool ScriptEvent::operator==(const ScriptEvent& o) const {
+  return kind == o.kind && target == o.target && button == o.button && x == o.x && y == o.y && x1 == o.x1 &&
+         y1 == o.y1 && steps == o.steps && wheel == o.wheel && key == o.key && mods == o.mods && frames == o.frames &&
+         command == o.command && args == o.args;
+}
+
+std::vector<ScriptEvent> parseInputScript(const std::string& text, const std::string& nameForErrors) {
+  std::vector<ScriptEvent> events;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    try {
+      const std::vector<Word> words = splitWords(line);
+      if (words.empty()) continue;
+      ScriptEvent e = parseLine(words);
+      e.line = number;
+      events.push_back(std::move(e));
+    } catch (const LineError& err) {
+      throw io::InputError(nameForErrors, "line " + std::to_string(number) + ": " + err.what());
+    }
+  }
+  return events;
+}
+
+std::vector<ScriptEvent> readInputScript(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, "cannot open the script");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw io::InputError(path, "cannot read the script");
+  return parseInputScript(s.str(), path);
+}
+
+std::string formatScriptEvent(const ScriptEvent& e) {
+  std::string s;
+  if (e.kind == ScriptEvent::Kind::Ui) {
+    s = "ui " + e.command;
+    for (const auto& a : e.args) s += " " + quote(a);
+    return s;
+  }
+  if (e.target != ScriptTarget::Window) s = std::string(toString(e.target)) + " ";
+  switch (e.kind) {
+    case ScriptEvent::Kind::Move: s += "move " + formatNumber(e.x) + " " + formatNumber(e.y); break;
+    case ScriptEvent::Kind::Down:
+    case ScriptEvent::Kind::Up:
+    case ScriptEvent::Kind::Click:
+      s += e.kind == ScriptEvent::Kind::Down ? "down " : e.kind == ScriptEvent::Kind::Up ? "up " : "click ";
+      s += std::string(buttonName(e.button)) + " " + formatNumber(e.x) + " " + formatNumber(e.y);
+      break;
+    case ScriptEvent::Kind::Drag:
+      s += "drag " + std::string(buttonName(e.button)) + " " + formatNumber(e.x) + " " + formatNumber(e.y) + " " +
+           formatNumber(e.x1) + " " + formatNumber(e.y1) + " " + std::to_string(e.steps);
+      break;
+    case ScriptEvent::Kind::Wheel:
+      s += "wheel ";
+      if (e.target != ScriptTarget::Window) s += formatNumber(e.x) + " " + formatNumber(e.y) + " ";
+      s += formatNumber(e.wheel);
+      break;
+    case ScriptEvent::Kind::Key: s += "key " + lower(keyName(e.key)); break;
+    case ScriptEvent::Kind::Wait: s += "wait " + std::to_string(e.frames); break;
+    case ScriptEvent::Kind::Ui: break;
+  }
+  if (e.mods & kShift) s += " shift";
+  if (e.mods & kCtrl) s += " ctrl";
+  if (e.mods & kAlt) s += " alt";
+  return s;
+}
+
+}  // namespace ctvdb::panel
