@@ -190,6 +190,23 @@ TEST(Tf2dCanvas, MovingSnapsToANeighbourUnlessShiftIsHeld) {
   }
 }
 
+TEST(Tf2dCanvas, APlacedWidgetSnapsAndShiftDuringTheMoveAloneTurnsSnappingOff) {
+  for (bool shift : {false, true}) {
+    Tf2dCanvas c;
+    c.addWidget(Widget::make(WidgetKind::Solid, 50, 50, 50, 50, kGrey));
+    click(c, {119, 75}, MouseButton::Left, shift);  // box 103..135
+    ASSERT_EQ(c.tf().widgets.size(), 2u);
+    EXPECT_DOUBLE_EQ(c.tf().widgets[1].x, shift ? 103 : 100);
+    EXPECT_DOUBLE_EQ(c.tf().widgets[1].y, 59) << "too far from any horizontal line";
+  }
+  Tf2dCanvas c = twoSolids(50, 50, 110, 50);
+  c.mouseDown({135, 75}, MouseButton::Left, false);
+  c.mouseMove({128, 76}, true);  // Shift pressed after the press
+  c.mouseUp({128, 76});
+  EXPECT_DOUBLE_EQ(c.tf().widgets[1].x, 103);
+  EXPECT_DOUBLE_EQ(c.tf().widgets[1].y, 51);
+}
+
 TEST(Tf2dCanvas, AResizedEdgeSnapsToANeighboursSnapLineUnlessShiftIsHeld) {
   for (bool shift : {false, true}) {
     Tf2dCanvas c = twoSolids(50, 50, 150, 50);

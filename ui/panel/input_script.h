@@ -6,7 +6,7 @@
 // and \\ inside). Keywords and key names are case-insensitive.
 //
 // Window events, in window pixels (x right, y down, from the window's top-left corner):
-//   move X Y                        the cursor moves to (X, Y)
+//   move X Y [MODS]                 the cursor moves to (X, Y) (MODS held: e.g. shift during a drag)
 //   down left|right|middle X Y [MODS]
 //   up   left|right|middle X Y [MODS]
 //   click left|right|middle X Y [MODS]          = move, down, up at (X, Y)
@@ -18,6 +18,7 @@
 //                                   "f1", "delete", "pageup", "plus" ...), or a chord "alt+1"
 //   wait FRAMES                     render FRAMES frames (>= 0) before the next event
 // MODS: any of shift, ctrl, alt (each at most once), held during the event.
+// A window event may also be written with the prefix `window` (`window click left 10 10`).
 //
 // Panel events: the same mouse events prefixed by a panel name, in that panel's own coordinates;
 // the app maps them to window pixels through the panel's screen rectangle (and its zoom), so they
