@@ -25,11 +25,11 @@ struct ViewerRun {
 
 bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
-// Runs `ctvdb ARGS` on a private X server.
+// Runs `ctvdb view ARGS` on a private X server.
 ViewerRun runUnderXvfb(const std::string& args, const TempDir& dir) {
   const std::string err = dir.file("stderr.txt");
   const std::string cmd = std::string("env CTVDB_QUIET=1 LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1600x1000x24' ") +
-                          CTVDB_EXE + " " + args + " >/dev/null 2>" + err;
+                          CTVDB_EXE + " view " + args + " >/dev/null 2>" + err;
   const int status = std::system(cmd.c_str());
   ViewerRun r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -83,8 +83,8 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
   writeText(dir.file("script.txt"),
             "wait 2\n"
             "key ctrl+1\n"
-            "tf2d click left 150 240      # solid over the material, low gradient\n"
-            "tf2d drag left 150 240 150 236 4\n"
+            "tf2d click left 130 240      # solid over the material, low gradient\n"
+            "tf2d drag left 130 240 130 236 4\n"
             "key ctrl+3\n"
             "tf2d click left 40 40        # gauss\n"
             "key ctrl+2\n"
@@ -116,7 +116,12 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
   EXPECT_NEAR(widgets[1]["y"].get<double>() + widgets[1]["h"].get<double>() / 2, 40.0, 1.0);
   EXPECT_NEAR(widgets[2]["x"].get<double>() + widgets[2]["w"].get<double>() / 2, 110.0, 1.0);
   EXPECT_LT(widgets[0]["y"].get<double>(), 256.0 - 32.0 - 0.5);  // moved up from the bottom clamp
-  for (const auto& corner : widgets[3]["rgba"]) EXPECT_NEAR(corner[3].get<double>(), 0.9, 1e-9);
+  // A free widget's colour is one rgba when its four vertices agree, else four.
+  const json& freeRgba = widgets[3]["rgba"];
+  if (freeRgba[0].is_array())
+    for (const auto& corner : freeRgba) EXPECT_NEAR(corner[3].get<double>(), 0.9, 1e-9);
+  else
+    EXPECT_NEAR(freeRgba[3].get<double>(), 0.9, 1e-9);
   EXPECT_TRUE(session["tf2d"]["lh"].empty());  // the LH panel kept its own (empty) function
 
   const json state = readJson(dir.file("state.json"));
@@ -165,7 +170,8 @@ TEST_F(ViewCommand, AScanThatFailsToLoadShowsAnError) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const json state = readJson(dir.file("state.json"));
   ASSERT_FALSE(state["errors"].empty());
-  EXPECT_NE(state["errors"][0].get<std::string>().find("bad.mhd"), std::string::npos) << state["errors"][0];
+  // The reader's message: the file that is missing and why.
+  EXPECT_NE(state["errors"][0].get<std::string>().find("none.raw: cannot open"), std::string::npos) << state["errors"][0];
   EXPECT_EQ(state["scan"], "");
   EXPECT_EQ(ctvdb::io::readPng(dir.file("shot.png")).height, 480);
 }

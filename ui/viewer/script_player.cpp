@@ -188,6 +188,10 @@ void ScriptPlayer::expand(const panel::ScriptEvent& e) {
 
 void ScriptPlayer::apply() {
   ImGuiIO& io = ImGui::GetIO();
+  if (!started_) {
+    if (host_.ready && !host_.ready()) return;
+    started_ = true;
+  }
   if (wait_ > 0) {
     --wait_;
   } else {

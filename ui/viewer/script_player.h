@@ -33,6 +33,9 @@ class ScriptPlayer {
     // Runs a `ui` command; false: not yet (e.g. `ui wait-jobs` while a job runs), retried next frame.
     std::function<bool(const std::string&, const std::vector<std::string>&)> ui;
     std::function<void(const std::string&)> error;  // an event that cannot be replayed
+    // The script starts once this is true (the panels laid out, the scan loaded or failed), as a
+    // user waits for the window before using it.
+    std::function<bool()> ready;
   };
   ScriptPlayer(std::vector<panel::ScriptEvent> events, Host host);
 
@@ -69,6 +72,7 @@ class ScriptPlayer {
   std::set<int> keys_;
   panel::Mods mods_ = panel::kNoMods;
   bool active_ = false;
+  bool started_ = false;
 };
 
 }  // namespace ctvdb::viewer

@@ -52,6 +52,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options) : options_(options) {
       }
     };
     host.error = [this](const std::string& m) { error(m); };
+    host.ready = [this] { return frameIndex_ >= 2 && !pre_.running(Preprocessing::Kind::Load) && (!raycaster_ || haveRendered_); };
     script_ = std::make_unique<ScriptPlayer>(panel::readInputScript(options.script), std::move(host));
   }
   if (!options.session.empty()) loadSession(options.session);
@@ -489,8 +490,9 @@ void ViewerApp::drawMenuBar() {
 void ViewerApp::drawMessages() {
   if (errorPopup_.empty()) return;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x * 0.8f), 0), ImGuiCond_Appearing);
+  // Bottom left, over the render controls: in sight, but off the 3D view and the 2D canvas.
+  ImGui::SetNextWindowPos(ImVec2(12.0f, display.y - 12.0f), ImGuiCond_Appearing, ImVec2(0.0f, 1.0f));
+  ImGui::SetNextWindowSize(ImVec2(std::min(520.0f, display.x * 0.5f), 0), ImGuiCond_Appearing);
   ImGui::PushStyleColor(ImGuiCol_TitleBgActive, ImVec4(0.6f, 0.1f, 0.1f, 1.0f));
   ImGui::PushStyleColor(ImGuiCol_TitleBg, ImVec4(0.5f, 0.1f, 0.1f, 1.0f));
   bool open = true;
