@@ -342,13 +342,13 @@ Session parseSession(const std::string& text, const std::string& nameForErrors) 
         if (!pj->is_array()) throw KeyError("tf1d.points", "must be an array of [x, r, g, b, a]");
         for (std::size_t i = 0; i < pj->size(); ++i) {
           const std::string key = "tf1d.points[" + std::to_string(i) + "]";
-          const auto v = numberArray(pj->at(i), key, 5);
+          const auto xs = numberArray(pj->at(i), key, 5);
           io::ControlPoint p;
-          p.x = v[0];
+          p.x = xs[0];
           for (int k = 0; k < 4; ++k) {
-            if (v[static_cast<std::size_t>(k + 1)] < 0 || v[static_cast<std::size_t>(k + 1)] > 1)
+            if (xs[static_cast<std::size_t>(k + 1)] < 0 || xs[static_cast<std::size_t>(k + 1)] > 1)
               throw KeyError(key, "colour components must be in [0,1]");
-            p.rgba[static_cast<std::size_t>(k)] = v[static_cast<std::size_t>(k + 1)];
+            p.rgba[static_cast<std::size_t>(k)] = xs[static_cast<std::size_t>(k + 1)];
           }
           if (!s.tf1d.points.empty() && p.x < s.tf1d.points.back().x) throw KeyError(key, "points must be sorted by x");
           s.tf1d.points.push_back(p);

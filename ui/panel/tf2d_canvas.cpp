@@ -360,7 +360,6 @@ void Tf2dCanvas::applyDrag(const Point& p, bool shift) {
 
 void Tf2dCanvas::resizeEdges(const Point& delta, bool moveX, int xEdge, bool moveY, int yEdge, bool shift) {
   const int i = drag_.hit.widget;
-  const double tol = kSnapTolerance * view_.scale();
   std::vector<int> exclude{i};
   for (const Partner& q : drag_.partners) exclude.push_back(q.widget);
   io::TransferFunction2D next = tf_;
