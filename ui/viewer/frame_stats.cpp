@@ -43,6 +43,9 @@ std::string FrameStats::json(const std::string& device, const std::string& scan)
   j["frames_while_lh"] = summary(frames_, [](const FrameRecord& f) { return f.lhRunning; });
   j["frames_idle"] = summary(frames_, [](const FrameRecord& f) { return !f.jobsRunning; });
   j["render_coarse"] = summary(frames_, [](const FrameRecord& f) { return f.rendered && f.coarse; }, &FrameRecord::renderMs);
+  j["frames_without_raycast_while_lh"] =
+      summary(frames_, [](const FrameRecord& f) { return f.lhRunning; }, &FrameRecord::otherMs);
+  j["frames_without_raycast"] = summary(frames_, [](const FrameRecord&) { return true; }, &FrameRecord::otherMs);
   j["render_full"] = summary(frames_, [](const FrameRecord& f) { return f.rendered && !f.coarse; }, &FrameRecord::renderMs);
   return j.dump(2) + "\n";
 }

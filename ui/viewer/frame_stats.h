@@ -11,6 +11,7 @@ namespace ctvdb::viewer {
 struct FrameRecord {
   double ms = 0.0;          // the UI thread's whole frame: input, panels, raycast, ImGui draw, swap
   double renderMs = 0.0;    // of which the raycaster's draw and read-back (0 when the image was kept)
+  double otherMs = 0.0;     // the rest: events, panels, ImGui's draw, the swap
   bool jobsRunning = false; // a background job was running during the frame
   bool lhRunning = false;   // the LH job in particular
   bool coarse = false;      // drawn at the coarse step (camera moving)

@@ -86,6 +86,9 @@ void ViewerApp::drawRenderPanel() {
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("Resolution", &renderScale_, 0.25f, 1.0f, "%.2f");
     ImGui::SameLine();
+    ImGui::SetNextItemWidth(100);
+    ImGui::SliderFloat("moving", &movingScale_, 0.125f, 1.0f, "%.2f");
+    ImGui::SameLine();
     ImGui::Checkbox("Empty-space skipping", &params_.skipping);
   }
 

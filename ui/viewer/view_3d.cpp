@@ -75,7 +75,10 @@ void ViewerApp::updateRender(int width, int height) {
   const bool moving = camera_.dragging() != panel::CameraDrag::None ||
                       std::chrono::duration<double>(now - cameraMovedAt_).count() < kStillSeconds;
   const bool coarse = progressive_ && moving && haveRendered_ && coarseStep_ > params_.stepVoxels;
-  const gpu::RenderParams p = currentParams(width, height, coarse);
+  // While moving, fewer pixels too: the frame is drawn at movingScale_ of the view's resolution
+  // and stretched, so the UI keeps its frame rate on a software renderer.
+  const double scale = coarse ? movingScale_ : 1.0;
+  const gpu::RenderParams p = currentParams(static_cast<int>(width * scale), static_cast<int>(height * scale), coarse);
   imageCurrent_ = haveRendered_ && !lastCoarse_ && effectiveMode() == params_.mode && sameFrame(p, lastRendered_) && !tfChanged;
   if (haveRendered_ && !tfChanged && sameFrame(p, lastRendered_)) return;
   try {

@@ -8,6 +8,7 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -109,6 +110,7 @@ int ViewerApp::run() {
     r.ms = ms;
     r.renderMs = renderedThisFrame_ ? lastRenderMs_ : 0.0;
     r.rendered = renderedThisFrame_;
+    r.otherMs = ms - r.renderMs;
     r.coarse = lastCoarse_;
     r.jobsRunning = pre_.busy();
     r.lhRunning = pre_.running(Preprocessing::Kind::Lh);
@@ -450,6 +452,12 @@ bool ViewerApp::uiCommand(const std::string& name, const std::vector<std::string
   } else if (name == "step") {
     need(1);
     params_.stepVoxels = std::stod(args[0]);
+  } else if (name == "resolution") {
+    need(1);
+    renderScale_ = std::clamp(std::stof(args[0]), 0.05f, 1.0f);
+  } else if (name == "moving-resolution") {
+    need(1);
+    movingScale_ = std::clamp(std::stof(args[0]), 0.05f, 1.0f);
   } else if (name == "coarse-step") {
     need(1);
     coarseStep_ = std::stod(args[0]);

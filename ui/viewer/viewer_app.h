@@ -120,7 +120,8 @@ class ViewerApp {
   gpu::RenderParams params_;       // mode, step, quality, clip (width/height/camera set per frame)
   double coarseStep_ = 4.0;
   bool progressive_ = true;
-  float renderScale_ = 1.0f;
+  float renderScale_ = 1.0f;   // the view's resolution, a fraction of its pixels
+  float movingScale_ = 0.5f;   // of that, while the camera moves
   panel::OrbitCamera camera_;
   unsigned long cameraVersionSeen_ = ~0ul;
   Clock::time_point cameraMovedAt_{};
