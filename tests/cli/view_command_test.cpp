@@ -137,6 +137,40 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
   EXPECT_GT(nonBackgroundFraction(shot, state["rects"]["tf2d"]), 0.05);
 }
 
+TEST_F(ViewCommand, ASessionReloadsTheScanTfsCameraClipAndMode) {
+  TempDir dir;
+  // A hand-written session (ui/panel/session.h's format): the LH mode's TF has a Gauss blob, the
+  // GM one a solid; the mode is LH; the camera and clip box are set.
+  writeText(dir.file("s.json"), R"({"ctvdb-session": 1, "scan": {"path": ")" + scan() + R"("},
+    "render": {"mode": "lh-shaded", "step": 2},
+    "camera": {"azimuth": 120, "elevation": -10, "distance": 1.2},
+    "clip": {"enabled": true, "min": [0, 0, 0], "max": [63, 31, 63]},
+    "tf2d_mode": "lh",
+    "tf2d": {"gm": [{"kind": "solid", "x": 10, "y": 200, "w": 40, "h": 50, "rgba": [1, 0, 0, 1]}],
+             "lh": [{"kind": "gauss", "x": 100, "y": 100, "w": 60, "h": 60, "rgba": [0, 1, 0, 0.5]}]}})");
+  const ViewerRun r = runUnderXvfb("--session " + dir.file("s.json") + " --size 800x600 --screenshot " + dir.file("shot.png") +
+                                       " --dump-state " + dir.file("state.json"),
+                                   dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json state = readJson(dir.file("state.json"));
+  EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
+  EXPECT_EQ(state["scan"], scan());
+  EXPECT_EQ(state["render_mode"], "lh-shaded");
+  EXPECT_EQ(state["effective_mode"], "lh-shaded");  // the screenshot waited for the LH values
+  EXPECT_TRUE(state["lh_ready"].get<bool>());
+  EXPECT_EQ(state["tf2d_mode"], "lh");
+  EXPECT_DOUBLE_EQ(state["camera"]["azimuth"].get<double>(), 120.0);
+  EXPECT_DOUBLE_EQ(state["camera"]["distance"].get<double>(), 1.2);
+  EXPECT_TRUE(state["clip"]["enabled"].get<bool>());
+  EXPECT_DOUBLE_EQ(state["clip"]["max"][1].get<double>(), 31.0);
+  const auto lh = ctvdb::io::parseTransferFunction2D(state["tf2d"]["lh"].get<std::string>(), "state");
+  ASSERT_EQ(lh.widgets.size(), 1u);
+  EXPECT_EQ(lh.widgets[0].kind, ctvdb::io::WidgetKind::Gauss);
+  const auto gm = ctvdb::io::parseTransferFunction2D(state["tf2d"]["gm"].get<std::string>(), "state");
+  ASSERT_EQ(gm.widgets.size(), 1u);
+  EXPECT_EQ(gm.widgets[0].kind, ctvdb::io::WidgetKind::Solid);
+}
+
 TEST_F(ViewCommand, BrokenTf2dShowsAnErrorAndKeepsTheState) {
   TempDir dir;
   writeText(dir.file("broken.tf2d"), "transfer function definition.2D :\nnode: type: 2 7 color: 1 2 3\n");
