@@ -209,8 +209,10 @@ void ViewerApp::drawTf2dCanvas(float side) {
   if (ImGui::IsItemHovered()) {
     const panel::Hit hit = cv.hitTest(p);
     static const char* parts[] = {"", "vertex", "edge", "body"};
-    if (hit.widget >= 0)
+    if (hit.widget >= 0 && hit.index >= 0)
       ImGui::SetTooltip("widget %d (%s), %s %d", hit.widget, kindLabel(widgets[hit.widget].kind), parts[int(hit.part)], hit.index);
+    else if (hit.widget >= 0)
+      ImGui::SetTooltip("widget %d (%s)", hit.widget, kindLabel(widgets[hit.widget].kind));
   }
 }
 
@@ -229,12 +231,7 @@ void ViewerApp::drawTf2dPanel() {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Alt+%d", m + 1);
     ImGui::SameLine();
   }
-  if (ImGui::Checkbox("Shaded", &shaded2d_)) setTf2dMode(tf2dMode_);
-  panel::Tf2dMode rendered;
-  if (!panel::tf2dModeOf(params_.mode, &rendered) || rendered != tf2dMode_) {
-    ImGui::SameLine();
-    if (ImGui::SmallButton("Render with it")) setTf2dMode(tf2dMode_);
-  }
+  ImGui::NewLine();
 
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float toolColumn = 64.0f;
@@ -252,6 +249,11 @@ void ViewerApp::drawTf2dPanel() {
   bool help = canvas().helpLinesShown();
   if (ImGui::Checkbox("Helplines", &help)) canvas().setHelpLinesShown(help);
   ImGui::Checkbox("Colorize", &histogramOptions_.colour);
+  if (ImGui::Checkbox("Shaded", &shaded2d_)) setTf2dMode(tf2dMode_);
+  panel::Tf2dMode rendered;
+  if (!panel::tf2dModeOf(params_.mode, &rendered) || rendered != tf2dMode_) {
+    if (ImGui::SmallButton("Render it")) setTf2dMode(tf2dMode_);
+  }
   ImGui::Text("Zoom %.1fx", canvas().view().zoom());
   if (ImGui::SmallButton("+")) {
     const auto& v = canvas().view();
