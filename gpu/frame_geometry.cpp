@@ -33,8 +33,10 @@ FrameGeometry frameGeometry(const io::ScanInfo& scan, const RenderParams& params
     g.boxMin[a] = scan.origin[a] - 0.5 * scan.spacing[a];
     g.boxMax[a] = scan.origin[a] + (static_cast<double>(scan.dims[a]) - 0.5) * scan.spacing[a];
   }
-  const Vec3 centre = {0.5 * (g.boxMin[0] + g.boxMax[0]), 0.5 * (g.boxMin[1] + g.boxMax[1]),
-                       0.5 * (g.boxMin[2] + g.boxMax[2])};
+  const Vec3& target = params.camera.target;  // the pan, index voxels
+  const Vec3 centre = {0.5 * (g.boxMin[0] + g.boxMax[0]) + target[0] * scan.spacing[0],
+                       0.5 * (g.boxMin[1] + g.boxMax[1]) + target[1] * scan.spacing[1],
+                       0.5 * (g.boxMin[2] + g.boxMax[2]) + target[2] * scan.spacing[2]};
   const Vec3 d = sub(g.boxMax, g.boxMin);
   const double diagonal = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   const double az = params.camera.azimuthDeg * M_PI / 180.0, el = params.camera.elevationDeg * M_PI / 180.0;

@@ -4,9 +4,10 @@
 // Conventions (both raycasters follow them exactly, so their images can be compared):
 // - World space is the scan's: voxel (i,j,k) has its centre at origin + (i,j,k) * spacing; the
 //   volume's box spans the voxel centres extended by half a voxel on each side.
-// - The camera orbits the box centre: azimuth about +Z from +X, elevation from the XY plane, at
-//   `distance` times the box diagonal, looking at the centre, up = +Z (or +Y when looking along Z),
-//   perspective with a vertical field of view; one ray through each pixel centre.
+// - The camera orbits the look-at point, the box centre + camera.target * spacing (target in index
+//   voxels: the pan): azimuth about +Z from +X, elevation from the XY plane, at `distance` times the
+//   box diagonal, looking at that point, up = +Z (or +Y when looking along Z), perspective with a
+//   vertical field of view; one ray through each pixel centre.
 // - Samples sit at t0 + (k + j) * step along the ray inside the (clipped) box, k = 0, 1, ..., with
 //   j = 0, or the jitter offset in [0,1) of the pixel when jitter is on; step = stepVoxels times the
 //   smallest spacing, in world units.
@@ -71,8 +72,9 @@ inline bool isFs(RenderMode mode) { return mode == RenderMode::Fs || mode == Ren
 struct Camera {
   double azimuthDeg = 35.0;
   double elevationDeg = 25.0;
-  double distance = 1.6;   // times the volume box's diagonal, from the box centre
+  double distance = 1.6;   // times the volume box's diagonal, from the look-at point
   double fovYDeg = 35.0;
+  std::array<double, 3> target{0, 0, 0};  // look-at point's offset from the box centre, index voxels
 };
 
 struct ClipBox {
