@@ -76,6 +76,14 @@ TEST(OrbitCamera, LookAtAPointAndReset) {
   EXPECT_DOUBLE_EQ(p[1], 20);
   EXPECT_DOUBLE_EQ(p[2], 30);
   EXPECT_DOUBLE_EQ(c.camera().distance, 0.5);
+  // The renderer's camera looks at that point: eye + forward * (distance * diagonal).
+  EXPECT_EQ(c.camera().target, c.target());
+  gpu::RenderParams params;
+  params.camera = c.camera();
+  const gpu::FrameGeometry g = gpu::frameGeometry(cube(65), params);
+  const double r = 0.5 * std::sqrt(3.0) * 65;
+  const std::array<double, 3> want{10, 20, 30};
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(g.eye[a] + g.forward[a] * r, want[a], 1e-9);
   c.reset();
   EXPECT_DOUBLE_EQ(c.target()[2], 0);
   EXPECT_DOUBLE_EQ(c.camera().distance, gpu::Camera{}.distance);

@@ -30,8 +30,8 @@ Session fullSession() {
   s.render.skipping = false;
   s.render.background = {0.1f, 0.2f, 0.3f, 1.0f};
   s.render.light = {0.1, 0.2, 0.3, 40};
-  s.render.camera = {12.5, -33.3, 2.25, 40};
-  s.cameraTarget = {1.5, -2, 1.0 / 3.0};
+  s.render.camera = {12.5, -33.3, 2.25, 40, {0, 0, 0}};
+  s.render.camera.target = {1.5, -2, 1.0 / 3.0};
   s.render.clip = {true, {1, 2, 3}, {40, 30, 15}, 2.5, false};
   s.tf1d = io::transferFunctionPreset("part");
   s.tf2dMode = Tf2dMode::FeatureSize;
@@ -59,6 +59,14 @@ TEST(Session, RoundTripsEveryFieldExactly) {
   EXPECT_NE(text.find("\"ctvdb-session\": 1"), std::string::npos);
   EXPECT_NE(text.find("\"mode\": \"lh-shaded\""), std::string::npos);
   EXPECT_NE(text.find("\"kind\": \"free\""), std::string::npos);
+  // The pan is in the camera; cameraTarget mirrors it on reading.
+  EXPECT_EQ(back.render.camera.target, s.render.camera.target);
+  EXPECT_EQ(back.cameraTarget, s.render.camera.target);
+  // A caller that sets only cameraTarget gets it written too.
+  Session old = s;
+  old.render.camera.target = {0, 0, 0};
+  old.cameraTarget = {7, 8, 9};
+  EXPECT_EQ(parseSession(formatSession(old), "f").render.camera.target, (std::array<double, 3>{7, 8, 9}));
   // A changed field is noticed by ==.
   Session other = s;
   other.render.clip.max[1] = 31;

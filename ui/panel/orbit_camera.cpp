@@ -16,19 +16,18 @@ void OrbitCamera::setCamera(const gpu::Camera& camera) {
 
 std::array<double, 3> OrbitCamera::lookAtIndex() const {
   std::array<double, 3> p;
-  for (int a = 0; a < 3; ++a) p[a] = 0.5 * (static_cast<double>(scan_.dims[a]) - 1.0) + target_[a];
+  for (int a = 0; a < 3; ++a) p[a] = 0.5 * (static_cast<double>(scan_.dims[a]) - 1.0) + camera_.target[a];
   return p;
 }
 
 void OrbitCamera::lookAtIndex(const std::array<double, 3>& p, double distance) {
-  for (int a = 0; a < 3; ++a) target_[a] = p[a] - 0.5 * (static_cast<double>(scan_.dims[a]) - 1.0);
+  for (int a = 0; a < 3; ++a) camera_.target[a] = p[a] - 0.5 * (static_cast<double>(scan_.dims[a]) - 1.0);
   if (distance > 0) camera_.distance = std::clamp(distance, kMinDistance, kMaxDistance);
   ++version_;
 }
 
 void OrbitCamera::reset() {
   camera_ = gpu::Camera{};
-  target_ = {0, 0, 0};
   ++version_;
 }
 
@@ -67,7 +66,7 @@ void OrbitCamera::pan(double du, double dv, double aspect) {
   const double width = height * (aspect > 0 ? aspect : 1.0);
   for (int a = 0; a < 3; ++a) {
     const double world = -g.right[a] * du * width + g.up[a] * dv * height;
-    target_[a] += world / scan_.spacing[a];
+    camera_.target[a] += world / scan_.spacing[a];
   }
   ++version_;
 }

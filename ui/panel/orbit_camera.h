@@ -9,10 +9,9 @@
 //   pan drag (right or middle button, or Shift + left): the look-at point moves so that the point
 //     under the cursor at the target's depth follows the cursor;
 //   wheel: distance *= kZoomStep^(-steps) (steps > 0 zooms in), clamped to [kMinDistance, kMaxDistance].
-// The pan is the look-at point's offset `target()` from the box centre, in index-voxel units
-// (voxel (i,j,k) is at i,j,k; the box centre at (dims - 1) / 2). gpu::Camera has no such field
-// yet: the renderer orbits the box centre, so until it gains one the app either ignores the pan or
-// applies it itself; `lookAtIndex` goes to a point (a pore's centroidIndex) by setting the target.
+// The pan is gpu::Camera::target, the look-at point's offset from the box centre in index-voxel
+// units (voxel (i,j,k) is at i,j,k; the box centre at (dims - 1) / 2); both raycasters honour it
+// (gpu/frame_geometry). `lookAtIndex` goes to a point (a pore's centroidIndex) by setting it.
 #pragma once
 #include <array>
 
@@ -34,10 +33,11 @@ class OrbitCamera {
   explicit OrbitCamera(const io::ScanInfo& scan) : scan_(scan) {}
 
   void setScan(const io::ScanInfo& scan) { scan_ = scan; }
+  // The camera to render with, the pan (target) included.
   const gpu::Camera& camera() const { return camera_; }
-  void setCamera(const gpu::Camera& camera);  // clamps elevation and distance
-  const std::array<double, 3>& target() const { return target_; }
-  void setTarget(const std::array<double, 3>& offsetIndex) { target_ = offsetIndex; ++version_; }
+  void setCamera(const gpu::Camera& camera);  // clamps elevation and distance; takes its target too
+  const std::array<double, 3>& target() const { return camera_.target; }
+  void setTarget(const std::array<double, 3>& offsetIndex) { camera_.target = offsetIndex; ++version_; }
   // The look-at point in index space: box centre + target().
   std::array<double, 3> lookAtIndex() const;
   // Looks at index-space point p (target = p - centre); distance *= 1 unless `distance` > 0 is given.
@@ -61,7 +61,6 @@ class OrbitCamera {
  private:
   io::ScanInfo scan_;
   gpu::Camera camera_;
-  std::array<double, 3> target_{0, 0, 0};
   CameraDrag dragKind_ = CameraDrag::None;
   double lastU_ = 0, lastV_ = 0;
   unsigned long version_ = 0;

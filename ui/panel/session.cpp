@@ -161,6 +161,11 @@ bool SessionScan::operator==(const SessionScan& o) const {
          headerBytes == o.headerBytes && air == o.air && noCache == o.noCache && quantize == o.quantize;
 }
 
+const std::array<double, 3>& Session::target() const {
+  const auto& t = render.camera.target;
+  return t[0] != 0 || t[1] != 0 || t[2] != 0 ? t : cameraTarget;
+}
+
 bool Session::operator==(const Session& o) const {
   const auto& a = render;
   const auto& b = o.render;
@@ -176,7 +181,7 @@ bool Session::operator==(const Session& o) const {
   bool tf1dEqual = tf1d.space == o.tf1d.space && tf1d.points.size() == o.tf1d.points.size();
   for (std::size_t i = 0; tf1dEqual && i < tf1d.points.size(); ++i)
     tf1dEqual = tf1d.points[i].x == o.tf1d.points[i].x && tf1d.points[i].rgba == o.tf1d.points[i].rgba;
-  return scan == o.scan && renderEqual && coarseStep == o.coarseStep && cameraTarget == o.cameraTarget && tf1dEqual &&
+  return scan == o.scan && renderEqual && coarseStep == o.coarseStep && target() == o.target() && tf1dEqual &&
          tf2dMode == o.tf2dMode && tf2d == o.tf2d && histogram.colour == o.histogram.colour &&
          histogram.capFraction == o.histogram.capFraction;
 }
@@ -204,7 +209,7 @@ std::string formatSession(const Session& s) {
                  {"light", {{"ka", r.light.ka}, {"kd", r.light.kd}, {"ks", r.light.ks}, {"shininess", r.light.shininess}}}};
   j["camera"] = {{"azimuth", r.camera.azimuthDeg}, {"elevation", r.camera.elevationDeg},
                  {"distance", r.camera.distance},  {"fov_y", r.camera.fovYDeg},
-                 {"target", vec3Json(s.cameraTarget)}};
+                 {"target", vec3Json(s.target())}};
   j["clip"] = {{"enabled", r.clip.enabled}, {"min", vec3Json(r.clip.min)}, {"max", vec3Json(r.clip.max)},
                {"layer", r.clip.layer}, {"illuminated", r.clip.illuminated}};
   json points = json::array();
@@ -320,6 +325,7 @@ Session parseSession(const std::string& text, const std::string& nameForErrors) 
       r.camera.fovYDeg = getNumber(*cj, "fov_y", "camera.", r.camera.fovYDeg);
       if (!(r.camera.fovYDeg > 0 && r.camera.fovYDeg < 180)) throw KeyError("camera.fov_y", "must be in (0, 180)");
       s.cameraTarget = getArray<3>(*cj, "target", "camera.", s.cameraTarget);
+      r.camera.target = s.cameraTarget;
     }
     // clip
     if (const json* kj = member(j, "clip")) {

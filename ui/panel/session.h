@@ -67,10 +67,13 @@ struct SessionScan {
 struct Session {
   SessionScan scan;
   // mode, stepVoxels, earlyTermination, jitter, jitterSeed, isoValue, isoRefinement, skipping,
-  // camera, clip, light, background. width and height are the window's business: not saved.
+  // camera (its target is the pan), clip, light, background. width and height are the window's business: not saved.
   gpu::RenderParams render;
   double coarseStep = 4.0;                  // progressive refinement's step while moving
+  // The pan, the same as render.camera.target (kept for callers that set it on its own): "camera.
+  // target" is written from render.camera.target, or from this where that is zero; reading sets both.
   std::array<double, 3> cameraTarget{0, 0, 0};
+  const std::array<double, 3>& target() const;  // the one that is written
   io::TransferFunction1D tf1d;
   Tf2dMode tf2dMode = Tf2dMode::GradientMagnitude;
   std::array<io::TransferFunction2D, kTf2dModeCount> tf2d;  // indexed by Tf2dMode
