@@ -87,6 +87,18 @@ TEST(Tf2dCanvas, AGaussMovesOverTheBorderUntilItsCentre) {
   EXPECT_DOUBLE_EQ(c.tf().widgets[0].y, 246);   // centre y 256
 }
 
+TEST(Tf2dCanvas, AGaussEdgeMayLeaveTheCanvasWhileItsCentreStaysOn) {
+  Tf2dCanvas c;
+  c.addWidget(Widget::make(WidgetKind::Gauss, 100, 100, 40, 20, kGrey));
+  drag(c, {100, 110}, {-500, 110});  // the left edge
+  EXPECT_DOUBLE_EQ(c.tf().widgets[0].x, -140);
+  EXPECT_DOUBLE_EQ(c.tf().widgets[0].x + c.tf().widgets[0].w, 140);  // centre x = 0
+  Tf2dCanvas s;
+  s.addWidget(Widget::make(WidgetKind::Solid, 100, 100, 40, 20, kGrey));
+  drag(s, {100, 110}, {-500, 110});
+  EXPECT_DOUBLE_EQ(s.tf().widgets[0].x, 0) << "a solid stops at the border";
+}
+
 TEST(Tf2dCanvas, MovementWithinTheClickSlopIsAClickNotADrag) {
   Tf2dCanvas c;
   c.addWidget(Widget::make(WidgetKind::Solid, 84, 84, 32, 32, kGrey));
