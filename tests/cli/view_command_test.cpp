@@ -96,6 +96,10 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
             "wait 3\n"
             "key alt+1\n"
             "key ctrl+h\n"
+            "tf2d click left 230 230      # a fifth widget ...\n"
+            "tf2d click right 230 230     # ... deleted by a right click\n"
+            "key alt+o                    # colour-coded histogram\n"
+            "key ctrl+plus                # zoom into the histogram\n"
             "ui save-session " + dir.file("session.json") + "\n");
   const ViewerRun r = runUnderXvfb(scan() + " --size 960x680 --step 2 --script " + dir.file("script.txt") + " --screenshot " +
                                  dir.file("shot.png") + " --dump-state " + dir.file("state.json"),
@@ -127,6 +131,9 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
   const json state = readJson(dir.file("state.json"));
   EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
   EXPECT_TRUE(state["help_lines"].get<bool>());
+  EXPECT_TRUE(state["histogram_colour"].get<bool>());
+  EXPECT_NEAR(state["canvas_zoom"].get<double>(), 1.25, 1e-9);
+  EXPECT_TRUE(session["histogram"]["colour"].get<bool>());
   EXPECT_EQ(state["tf2d_mode"], "gm");
 
   const auto shot = ctvdb::io::readPng(dir.file("shot.png"));
