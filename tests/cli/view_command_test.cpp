@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -92,6 +94,7 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
             "key ctrl+4\n"
             "tf2d click left 200 60       # free\n"
             "tf2d wheel 200 60 -2         # the free widget's alpha: 1 - 2 * 0.05\n"
+            "view drag right 0.5 0.5 0.6 0.5 4  # pan\n"
             "key alt+2\n"
             "wait 3\n"
             "key alt+1\n"
@@ -132,6 +135,7 @@ TEST_F(ViewCommand, ScriptPlacesWidgetsSwitchesModesAndSavesTheSession) {
   EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
   EXPECT_TRUE(state["help_lines"].get<bool>());
   EXPECT_TRUE(state["histogram_colour"].get<bool>());
+  EXPECT_GT(std::abs(state["camera"]["target"][0].get<double>()) + std::abs(state["camera"]["target"][1].get<double>()), 0.5);
   EXPECT_NEAR(state["canvas_zoom"].get<double>(), 1.25, 1e-9);
   EXPECT_TRUE(session["histogram"]["colour"].get<bool>());
   EXPECT_EQ(state["tf2d_mode"], "gm");
@@ -234,7 +238,15 @@ TEST_F(ViewCommand, PoresTableGoesToAPoreAndExports) {
   ASSERT_GT(state["pores"].get<int>(), 0);
   EXPECT_GT(state["selected_pore"].get<int>(), 0);
   EXPECT_TRUE(state["clip"]["enabled"].get<bool>());  // cut open around the pore
-  EXPECT_NE(readText(dir.file("pores.csv")).find("id,voxels"), std::string::npos);
+  const std::string csv = readText(dir.file("pores.csv"));
+  EXPECT_EQ(csv.rfind("id,voxels,volume,equivalent_diameter,centroid_i,centroid_j,centroid_k", 0), 0u);
+  // The camera looks at the selected pore: its target is the pore's centroid less the box centre.
+  const std::string row = "\n" + std::to_string(state["selected_pore"].get<int>()) + ",";
+  const std::size_t at = csv.find(row);
+  ASSERT_NE(at, std::string::npos);
+  double c[3];
+  ASSERT_EQ(std::sscanf(csv.c_str() + at + row.size(), "%*[^,],%*[^,],%*[^,],%lf,%lf,%lf", &c[0], &c[1], &c[2]), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(state["camera"]["target"][i].get<double>(), c[i] - 31.5, 1e-3) << i;
   EXPECT_GT(readText(dir.file("pores.vdb")).size(), 100u);
   const json frames = readJson(dir.file("frames.json"));
   EXPECT_GT(frames["first_image_s"].get<double>(), 0.0);

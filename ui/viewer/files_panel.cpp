@@ -86,7 +86,7 @@ void ViewerApp::applySession(const panel::Session& s, const std::string& scanPat
   params_ = s.render;
   coarseStep_ = s.coarseStep;
   camera_.setCamera(s.render.camera);
-  camera_.setTarget(s.cameraTarget);
+  camera_.setTarget(s.target());
   const LoadedScan* scan = pre_.scan();
   const double vmin = scan ? scan->volume.info().minValue : 0.0, vmax = scan ? scan->volume.info().maxValue : 1.0;
   tf1d_.setTransferFunction(s.tf1d, vmin, vmax);

@@ -139,7 +139,9 @@ void ViewerApp::drawRenderPanel() {
       camera_.setCamera(c);
     }
     if (ImGui::SmallButton("Reset camera (Home)")) camera_.reset();
-    ImGui::TextDisabled("Left drag: orbit; wheel: zoom. Pan (right drag) waits for a look-at point in gpu::Camera.");
+    const auto& t = camera_.target();
+    ImGui::Text("Looking at centre + (%.1f, %.1f, %.1f) voxels", t[0], t[1], t[2]);
+    ImGui::TextDisabled("Left drag: orbit; right / middle / Shift+left drag: pan; wheel: zoom.");
   }
   ImGui::End();
 }

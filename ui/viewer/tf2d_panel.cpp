@@ -242,7 +242,7 @@ void ViewerApp::drawTf2dPanel() {
   ImGui::SameLine();
   ImGui::BeginGroup();
   for (io::WidgetKind k : {io::WidgetKind::Solid, io::WidgetKind::Peak, io::WidgetKind::Gauss, io::WidgetKind::Free}) {
-    drawWidgetIcon(k, 40.0f, canvas().tool() == k);
+    drawWidgetIcon(k, 32.0f, canvas().tool() == k);
     ImGui::SameLine();
     ImGui::TextUnformatted(kindLabel(k));
   }

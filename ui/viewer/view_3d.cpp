@@ -21,7 +21,7 @@ bool sameFrame(const gpu::RenderParams& a, const gpu::RenderParams& b) {
          a.earlyTermination == b.earlyTermination && a.jitter == b.jitter && a.jitterSeed == b.jitterSeed &&
          a.isoValue == b.isoValue && a.isoRefinement == b.isoRefinement && a.skipping == b.skipping &&
          ca.azimuthDeg == cb.azimuthDeg && ca.elevationDeg == cb.elevationDeg && ca.distance == cb.distance &&
-         ca.fovYDeg == cb.fovYDeg && la.enabled == lb.enabled && (!la.enabled || (la.min == lb.min && la.max == lb.max &&
+         ca.fovYDeg == cb.fovYDeg && ca.target == cb.target && la.enabled == lb.enabled && (!la.enabled || (la.min == lb.min && la.max == lb.max &&
          la.layer == lb.layer && la.illuminated == lb.illuminated)) && a.light.ka == b.light.ka && a.light.kd == b.light.kd &&
          a.light.ks == b.light.ks && a.light.shininess == b.light.shininess && a.background == b.background;
 }
@@ -176,13 +176,12 @@ void ViewerApp::goToPore(const sparse::Pore& pore) {
   if (!pre_.scan()) return;
   const io::ScanInfo& scan = pre_.scan()->volume.scan();
   highlighted_ = pore;
-  // Face the pore from the box centre's side it lies on, so it sits on the line of sight and
-  // shows in the middle of the view; cut the part open down to it with the clip box.
-  std::array<double, 3> centre{}, dir{}, size{};
+  // Look at the pore (the orbit camera's target), from the side of the part it lies nearest to,
+  // close up; cut the part open down to it with the clip box.
+  std::array<double, 3> dir{}, size{};
   double len2 = 0;
   for (int i = 0; i < 3; ++i) {
-    centre[i] = scan.origin[i] + 0.5 * (scan.dims[i] - 1) * scan.spacing[i];
-    dir[i] = pore.centroidWorld[i] - centre[i];
+    dir[i] = (pore.centroidIndex[i] - 0.5 * (scan.dims[i] - 1)) * scan.spacing[i];
     size[i] = scan.dims[i] * scan.spacing[i];
     len2 += dir[i] * dir[i];
   }
@@ -195,9 +194,9 @@ void ViewerApp::goToPore(const sparse::Pore& pore) {
   }
   double margin = 6;
   for (int i = 0; i < 3; ++i) margin = std::max(margin, 1.0 * (pore.bboxMax[i] - pore.bboxMin[i] + 1));
-  double spacing = std::min({scan.spacing[0], scan.spacing[1], scan.spacing[2]});
-  c.distance = std::clamp((len + 4.0 * margin * spacing) / diag, 0.3, 1.6);
+  const double spacing = std::min({scan.spacing[0], scan.spacing[1], scan.spacing[2]});
   camera_.setCamera(c);
+  camera_.lookAtIndex(pore.centroidIndex, std::clamp(5.0 * margin * spacing / diag, 0.08, 1.6));
   int axis = 0;
   for (int i = 1; i < 3; ++i)
     if (std::abs(dir[i]) > std::abs(dir[axis])) axis = i;
@@ -210,7 +209,7 @@ void ViewerApp::goToPore(const sparse::Pore& pore) {
   // The face toward the camera goes through the pore's centre, so the cut shows it.
   if (dir[axis] >= 0) params_.clip.max[axis] = std::round(pore.centroidIndex[axis]);
   else params_.clip.min[axis] = std::round(pore.centroidIndex[axis]);
-  info("pore " + std::to_string(pore.id) + ": camera turned to it, clip box around it");
+  info("pore " + std::to_string(pore.id) + ": the camera looks at it, the clip box cuts down to it");
 }
 
 }  // namespace ctvdb::viewer

@@ -554,7 +554,7 @@ void ViewerApp::writeDumpState(const std::string& path) const {
     j["tf2d"][panel::toString(static_cast<panel::Tf2dMode>(m))] = io::formatTransferFunction2D(canvases_[m].tf());
   j["tf1d"] = io::formatTransferFunction1D(tf1d_.tf());
   const gpu::Camera& c = camera_.camera();
-  j["camera"] = {{"azimuth", c.azimuthDeg}, {"elevation", c.elevationDeg}, {"distance", c.distance}};
+  j["camera"] = {{"azimuth", c.azimuthDeg}, {"elevation", c.elevationDeg}, {"distance", c.distance}, {"target", c.target}};
   j["clip"] = {{"enabled", params_.clip.enabled}, {"min", params_.clip.min}, {"max", params_.clip.max},
                {"layer", params_.clip.layer}, {"illuminated", params_.clip.illuminated}};
   j["step"] = params_.stepVoxels;
