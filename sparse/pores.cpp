@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sparse/running_mean.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -136,7 +137,10 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
       Pore& pore = pores[p];
       const auto& vox = voxelsOfPore[p];
       pore.voxels = static_cast<std::int64_t>(vox.size());
-      double sum[3] = {0, 0, 0}, density = 0, faces = 0;
+      // Index sums in integers (exact for any pore in any scan); densities compensated.
+      std::int64_t sum[3] = {0, 0, 0};
+      RunningMean density;
+      double faces = 0;
       pore.bboxMin = {dims[0], dims[1], dims[2]};
       pore.bboxMax = {-1, -1, -1};
       for (const auto& v : vox) {
@@ -146,7 +150,7 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
           pore.bboxMin[a] = std::min(pore.bboxMin[a], q[a]);
           pore.bboxMax[a] = std::max(pore.bboxMax[a], q[a]);
         }
-        density += value(v.x, v.y, v.z);
+        density.add(value(v.x, v.y, v.z));
         for (int a = 0; a < 3; ++a)
           for (int s = -1; s <= 1; s += 2) {
             std::int64_t n[3] = {v.x, v.y, v.z};
@@ -156,10 +160,10 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
       }
       const double count = static_cast<double>(vox.size());
       for (int a = 0; a < 3; ++a) {
-        pore.centroidIndex[a] = sum[a] / count;
+        pore.centroidIndex[a] = static_cast<double>(sum[a]) / count;
         pore.centroidWorld[a] = scan.origin[a] + pore.centroidIndex[a] * scan.spacing[a];
       }
-      pore.meanDensity = density / count;
+      pore.meanDensity = density.mean();
       pore.surfaceArea = faces / 1.5;
 
       // Partial volume over the pore and a 2-voxel shell; the local material level from the ring
@@ -191,7 +195,7 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
                   }
               if (next) at(x, y, z) = static_cast<std::uint8_t>(d);
             }
-      double ringSum = 0, ringCount = 0;
+      RunningMean ring;
       for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
         for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
           for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
@@ -199,13 +203,12 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
             if (d < 3 || d > kRing) continue;
             const std::uint32_t region = fs.regionOf(x, y, z);
             if (fs.regions()[region].materialClass == 0) continue;
-            ringSum += value(x, y, z);
-            ringCount += 1;
+            ring.add(value(x, y, z));
           }
-      const double M = ringCount > 0 ? ringSum / ringCount : options.materialLevel;
+      const double M = ring.count() > 0 ? ring.mean() : options.materialLevel;
       // The gas level: the pore's own interior (voxels 2 or more from its edge) when it has one,
       // else the air peak.
-      double coreSum = 0, coreCount = 0;
+      RunningMean core;
       for (const auto& v : vox) {
         bool interior = true;
         for (int dz = -2; dz <= 2 && interior; ++dz)
@@ -216,14 +219,13 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
                 interior = false;
             }
         if (interior) {
-          coreSum += value(v.x, v.y, v.z);
-          coreCount += 1;
+          core.add(value(v.x, v.y, v.z));
         }
       }
       PartialVolume& pvOut = pvs[p];
       pvOut.material = M;
-      pvOut.gas = coreCount >= 8 ? coreSum / coreCount : std::nan("");
-      double pv = 0;
+      pvOut.gas = core.count() >= 8 ? core.mean() : std::nan("");
+      RunningMean pv;
       for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
         for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
           for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
@@ -233,9 +235,9 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
               const std::uint32_t region = fs.regionOf(x, y, z);
               if (region != pore.region && fs.regions()[region].materialClass == 0) continue;  // other air
             }
-            pv += M - value(x, y, z);
+            pv.add(M - value(x, y, z));
           }
-      pvOut.deficit = pv;
+      pvOut.deficit = pv.sum();
       pore.distanceToSurface = distanceToOutside(fs, outsideRegion, outsideKind, pore.centroidIndex, scan.spacing);
     }
   });
