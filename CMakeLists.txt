@@ -15,6 +15,28 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(CTVDB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# Sanitizers apply to everything built (each in its own build folder, e.g. build-asan, build-tsan).
+option(CTVDB_SANITIZE_ADDRESS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CTVDB_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+# libFuzzer targets for the text and header parsers (clang only; see fuzz/README.md).
+option(CTVDB_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(CTVDB_SANITIZE_ADDRESS AND CTVDB_SANITIZE_THREAD)
+  message(FATAL_ERROR "CTVDB_SANITIZE_ADDRESS and CTVDB_SANITIZE_THREAD exclude each other")
+endif()
+if(CTVDB_SANITIZE_ADDRESS OR CTVDB_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(CTVDB_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
+endif()
+if(CTVDB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CTVDB_FUZZ needs clang: CC=clang CXX=clang++ cmake -DCTVDB_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # TBB's config must come first: FindOpenVDB defines TBB::tbb itself otherwise.
 find_package(TBB 2021 CONFIG REQUIRED)
@@ -78,7 +100,15 @@ target_link_libraries(ctvdb_bench PUBLIC ctvdb_cli)
 add_executable(ctvdb ui/cli/main.cpp)
 # TBB's scalable allocator replaces malloc: ingest allocates millions of leaf buffers from
 # several threads, which glibc malloc serialises.
-target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_viewer ctvdb_cli TBB::tbb TBB::tbbmalloc_proxy)
+target_link_libraries(ctvdb PRIVATE ctvdb_bench ctvdb_viewer ctvdb_cli TBB::tbb)
+# Not under the sanitizers: they replace malloc themselves.
+if(NOT CTVDB_SANITIZE_ADDRESS AND NOT CTVDB_SANITIZE_THREAD AND NOT CTVDB_FUZZ)
+  target_link_libraries(ctvdb PRIVATE TBB::tbbmalloc_proxy)
+endif()
+
+if(CTVDB_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CTVDB_BUILD_TESTS)
   enable_testing()
@@ -101,6 +131,12 @@ if(CTVDB_BUILD_TESTS)
   target_link_libraries(ctvdb_gpu_tests PRIVATE ctvdb_gpu GTest::gtest_main)
   target_compile_definitions(ctvdb_gpu_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   gtest_discover_tests(ctvdb_gpu_tests DISCOVERY_TIMEOUT 60)
+
+  # Hard cases (issue 8): numerical stability, huge sparse extents, degenerate scans.
+  file(GLOB CTVDB_STABILITY_TESTS CONFIGURE_DEPENDS tests/stability/*_test.cpp)
+  add_executable(ctvdb_stability_tests ${CTVDB_STABILITY_TESTS} tests/test_support.cpp)
+  target_link_libraries(ctvdb_stability_tests PRIVATE ctvdb_gpu GTest::gtest_main OpenVDB::openvdb)
+  gtest_discover_tests(ctvdb_stability_tests DISCOVERY_TIMEOUT 60)
 
   file(GLOB CTVDB_UI_TESTS CONFIGURE_DEPENDS tests/ui/*_test.cpp)
   if(CTVDB_UI_TESTS)
