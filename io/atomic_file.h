@@ -1,6 +1,7 @@
 // Every file ctvdb writes goes through AtomicFile: the bytes go to a temporary file in the same
 // folder, which replaces the target only on commit(). A failed write (full disk, a crash, an
-// exception) leaves the previous file intact and no half-written output.
+// exception) leaves the previous file intact and no half-written output. The temporary file is
+// ".NAME.tmp-PID-XXXXXX"; one left by a killed process is removed by the next write of NAME.
 #pragma once
 #include <cstddef>
 #include <cstdio>
