@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <future>
 #include <limits>
 #include <vector>
@@ -39,8 +41,10 @@ class SlabBuilder {
   using ValueT = typename GridT::ValueType;
   using LeafT = typename GridT::TreeType::LeafNodeType;
 
-  SlabBuilder(const io::ScanInfo& scan, double offset, double scale, ValueT background, std::optional<double> airBelow)
-      : scan_(scan), offset_(offset), scale_(scale), background_(background), airBelow_(airBelow) {}
+  // nonFinite: the values stored for NaN, +Inf and -Inf voxels (when they are not refused).
+  SlabBuilder(const io::ScanInfo& scan, double offset, double scale, ValueT background, std::optional<double> airBelow,
+              std::array<double, 3> nonFinite = {0.0, 0.0, 0.0})
+      : scan_(scan), offset_(offset), scale_(scale), background_(background), airBelow_(airBelow), nonFinite_(nonFinite) {}
 
   // The stored value of a value as read (rounded and clamped to integer storage).
   ValueT toStored(double v) const {
@@ -141,7 +145,7 @@ class SlabBuilder {
           if constexpr (std::is_floating_point_v<SrcT>) {
             if (!std::isfinite(v)) {
               if (out.nonFinite++ == 0) out.firstNonFinite = ((z0 + z) * ny + (y0 + y)) * nx + (x0 + x);
-              v = 0.0;
+              v = std::isnan(v) ? nonFinite_[0] : v > 0 ? nonFinite_[1] : nonFinite_[2];
             }
           }
           if (airBelow_ && v < *airBelow_) v = (static_cast<double>(background_) - offset_) * scale_;
@@ -167,11 +171,18 @@ class SlabBuilder {
   double offset_, scale_;
   ValueT background_;
   std::optional<double> airBelow_;
+  std::array<double, 3> nonFinite_;
 };
+
+std::string nonFiniteMessage(const io::ScanInfo& scan, std::int64_t count, std::int64_t first) {
+  const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
+  return std::to_string(count) + " voxels are NaN or Inf; the first is at (" + std::to_string(first % nx) + ", " +
+         std::to_string((first / nx) % ny) + ", " + std::to_string(first / (nx * ny)) + ")";
+}
 
 template <typename SrcT, typename GridT>
 Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, double offset,
-                   double scale) {
+                   double scale, std::array<double, 3> nonFiniteValues = {0.0, 0.0, 0.0}) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
@@ -195,7 +206,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   // Two slab buffers: the next slab is read while this one is built.
   std::vector<SrcT> buffers[2] = {std::vector<SrcT>(slabVoxels), std::vector<SrcT>(slabVoxels)};
   std::vector<BlockResult<LeafT>> blocks(static_cast<std::size_t>(nbx * nby));
-  SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow);
+  SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow, nonFiniteValues);
 
   XXH3_state_t* hash = XXH3_createState();
   XXH3_64bits_reset(hash);
@@ -204,6 +215,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   XXH3_64bits_update(hash, &typeCode, sizeof(typeCode));
   if (options.airBelow) XXH3_64bits_update(hash, &*options.airBelow, sizeof(double));
   if (options.quantize) XXH3_64bits_update(hash, "quantized", 9);
+  if (options.nonFinite != IngestOptions::NonFinite::Refuse) XXH3_64bits_update(hash, &nonFiniteValues, sizeof(nonFiniteValues));
 
   auto readSlab = [&](std::int64_t bz, std::vector<SrcT>& buf) {
     const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
@@ -254,11 +266,12 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   XXH3_freeState(hash);
 
   if (nonFinite > 0) {
-    const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
-    throw io::InputError(source.path(), std::to_string(nonFinite) + " voxels are NaN or Inf; the first is at (" +
-                                            std::to_string(firstNonFinite % nx) + ", " +
-                                            std::to_string((firstNonFinite / nx) % ny) + ", " +
-                                            std::to_string(firstNonFinite / (nx * ny)) + ")");
+    const std::string what = nonFiniteMessage(scan, nonFinite, firstNonFinite);
+    if (options.nonFinite == IngestOptions::NonFinite::Refuse)
+      throw io::InputError(source.path(), what + " (--nonfinite zero|clamp repairs them)");
+    std::fprintf(stderr, "warning: %s: %s; repaired (%s)\n", source.path().c_str(), what.c_str(),
+                 options.nonFinite == IngestOptions::NonFinite::Zero ? "set to 0"
+                                                                     : "+Inf to the largest finite value, -Inf and NaN to the smallest");
   }
 
   auto impl = std::make_shared<Volume::Impl>();
@@ -280,7 +293,8 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
 }
 
 // The first pass of quantization: the value range of a float scan, refusing NaN and Inf.
-std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progress) {
+// refuse = false: the range of the finite values only (empty: {0, 0}).
+std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progress, bool refuse = true) {
   const io::ScanInfo& scan = source.info();
   io::validateScanInfo(source.path(), scan);
   std::vector<float> slice(static_cast<std::size_t>(scan.sliceVoxels()));
@@ -301,12 +315,9 @@ std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progr
     if (progress && progress->wasInterrupted(io::percentOf(z + 1, scan.dims[2]))) throw io::Cancelled();
   }
   if (progress) progress->end();
-  if (bad > 0) {
-    const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
-    throw io::InputError(source.path(), std::to_string(bad) + " voxels are NaN or Inf; the first is at (" +
-                                            std::to_string(first % nx) + ", " + std::to_string((first / nx) % ny) +
-                                            ", " + std::to_string(first / (nx * ny)) + ")");
-  }
+  if (bad > 0 && refuse)
+    throw io::InputError(source.path(), nonFiniteMessage(scan, bad, first) + " (--nonfinite zero|clamp repairs them)");
+  if (!(lo <= hi)) return {0.0, 0.0};
   return {lo, hi};
 }
 
@@ -320,13 +331,21 @@ Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interru
     case io::VoxelType::UInt8: return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0);
     case io::VoxelType::Int16: return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0);
     case io::VoxelType::UInt16: return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0);
-    case io::VoxelType::Float32:
-      if (options.quantize) {
-        const auto range = floatRange(source, progress);
-        const double scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
-        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale);
+    case io::VoxelType::Float32: {
+      using NF = IngestOptions::NonFinite;
+      std::array<double, 3> repair{0.0, 0.0, 0.0};  // NaN, +Inf, -Inf
+      std::array<double, 2> range{0.0, 0.0};
+      if (options.quantize || options.nonFinite == NF::Clamp) {
+        range = floatRange(source, progress, options.nonFinite == NF::Refuse);
+        if (options.nonFinite == NF::Clamp) repair = {range[0], range[1], range[0]};
+        else if (options.nonFinite == NF::Zero && (range[0] > 0.0 || range[1] < 0.0)) range = {std::min(range[0], 0.0), std::max(range[1], 0.0)};  // zeros
       }
-      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0);
+      if (options.quantize) {
+        const double scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
+        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale, repair);
+      }
+      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, repair);
+    }
   }
   throw io::InputError(source.path(), "unsupported voxel type");
 }

@@ -15,6 +15,11 @@ struct IngestOptions {
   // Float scans only: store as uint16, (v - vmin) / step rounded, step = (vmax - vmin) / 65535.
   // Lossy; the largest error is recorded and reported. Reads the scan twice (min/max first).
   bool quantize = false;
+  // Float scans: what to do with NaN and Inf voxels. Refuse (the default) throws InputError with
+  // their count and the first one's position; Zero stores 0 for them; Clamp stores +Inf as the
+  // largest finite value of the scan and -Inf and NaN as the smallest (a second read of the scan
+  // finds them). Repairs print "warning: FILE: N voxels are NaN or Inf ..." to stderr.
+  enum class NonFinite { Refuse, Zero, Clamp } nonFinite = NonFinite::Refuse;
 };
 
 // Throws io::InputError for bad data (truncation, NaN or Inf in float scans) and io::Cancelled.

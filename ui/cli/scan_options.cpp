@@ -19,6 +19,12 @@ void addScanOptions(CLI::App& command, ScanArgs& args) {
   command.add_option("--air", args.air, "Clamp values below this to the background (lossy; info says so)");
   command.add_flag("--no-cache", args.noCache, "Neither read nor write the analysis cache");
   command.add_flag("--quantize", args.quantize, "Float scans: store as uint16 (lossy; the largest error is reported)");
+  command
+      .add_option("--nonfinite", args.nonFinite,
+                  "Float scans with NaN or Inf: refuse (default; says how many and where the first is), zero "
+                  "(store 0), clamp (+Inf to the largest finite value, -Inf and NaN to the smallest); repairs "
+                  "report the count")
+      ->check(CLI::IsMember({"refuse", "zero", "clamp"}));
 }
 
 sparse::LoadOptions loadOptions(const ScanArgs& args) {
@@ -33,6 +39,8 @@ sparse::LoadOptions loadOptions(const ScanArgs& args) {
   o.raw.headerBytes = args.headerBytes;
   o.ingest.airBelow = args.air;
   o.ingest.quantize = args.quantize;
+  using NF = sparse::IngestOptions::NonFinite;
+  o.ingest.nonFinite = args.nonFinite == "zero" ? NF::Zero : args.nonFinite == "clamp" ? NF::Clamp : NF::Refuse;
   return o;
 }
 

@@ -21,6 +21,7 @@ struct ScanArgs {
   std::optional<double> air;
   bool noCache = false;
   bool quantize = false;
+  std::string nonFinite = "refuse";  // refuse|zero|clamp
 };
 
 void addScanOptions(CLI::App& command, ScanArgs& args);
