@@ -145,7 +145,9 @@ Payload payload(const std::string& path, const MetaHeader& h) {
 SliceSourcePtr openPayload(const std::string& headerPath, const std::string& file, const ScanInfo& info,
                            const Payload& p, std::int64_t base, std::int64_t compressedSize) {
   const std::int64_t size = header::fileSize(file);
-  std::int64_t offset = base + p.headerSize;
+  std::int64_t offset = 0;
+  if (p.headerSize != -1 && __builtin_add_overflow(base, p.headerSize, &offset))
+    throw InputError(headerPath, "HeaderSize " + std::to_string(p.headerSize) + " is beyond any file");
   if (p.headerSize == -1) {
     if (p.compressed && compressedSize < 0)
       throw InputError(headerPath, "HeaderSize -1 with compressed data needs CompressedDataSize");

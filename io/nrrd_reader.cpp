@@ -214,7 +214,9 @@ SliceSourcePtr openPayload(const std::string& headerPath, const std::string& fil
   const std::int64_t size = header::fileSize(file);
   const std::int64_t start = skipLines(file, base, p.lineSkip);
   if (p.gzip) return openCompressedData(file, info, start, -1, p.endian, p.byteSkip, headerPath);
-  std::int64_t offset = start + p.byteSkip;
+  std::int64_t offset = 0;
+  if (p.byteSkip != -1 && __builtin_add_overflow(start, p.byteSkip, &offset))
+    throw InputError(headerPath, "byte skip " + std::to_string(p.byteSkip) + " is beyond any file");
   if (p.byteSkip == -1) {
     offset = size - info.totalBytes();
     if (offset < start)

@@ -79,7 +79,9 @@ SliceSourcePtr openRawData(const std::string& dataFile, const ScanInfo& info, st
   if (::stat(dataFile.c_str(), &st) != 0)
     throw InputError(dataFile, std::string("cannot open: ") + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) throw InputError(dataFile, "not a regular file");
-  const std::int64_t need = headerBytes + info.totalBytes();
+  std::int64_t need = 0;
+  if (__builtin_add_overflow(headerBytes, info.totalBytes(), &need))
+    throw InputError(header, "impossible header size " + std::to_string(headerBytes) + ": the byte count overflows");
   const std::int64_t have = static_cast<std::int64_t>(st.st_size);
   const std::string what = dimsString(info.dims) + " " + toString(info.type) +
                            (headerBytes ? " after a " + std::to_string(headerBytes) + "-byte header" : "");
