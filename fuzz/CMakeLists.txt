@@ -3,15 +3,15 @@
 add_library(ctvdb_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(ctvdb_fuzz_support PUBLIC ctvdb_io)
 
-set(CTVDB_FUZZ_TARGETS metaimage nrrd vgi tf1d tf2d raw_params)
-if(EXISTS ${PROJECT_SOURCE_DIR}/ui/panel/session.h)
-  list(APPEND CTVDB_FUZZ_TARGETS session)
-endif()
-foreach(name IN LISTS CTVDB_FUZZ_TARGETS)
+foreach(name IN ITEMS metaimage nrrd vgi tf1d tf2d raw_params)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE ctvdb_fuzz_support)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
-if(TARGET fuzz_session)
-  target_link_libraries(fuzz_session PRIVATE ctvdb_panel)
+# Sessions (ui/panel/session.h comes from the viewer branch): an explicit target only, so a
+# session API other than the one fuzz_session.cpp assumes cannot break the other targets.
+if(EXISTS ${PROJECT_SOURCE_DIR}/ui/panel/session.h)
+  add_executable(fuzz_session EXCLUDE_FROM_ALL fuzz_session.cpp)
+  target_link_libraries(fuzz_session PRIVATE ctvdb_fuzz_support ctvdb_panel)
+  target_link_options(fuzz_session PRIVATE -fsanitize=fuzzer)
 endif()
