@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <initializer_list>
+#include <vector>
 
 #include "sparse/block_table.h"
 #include "sparse/density_bins.h"
@@ -65,13 +67,36 @@ std::vector<std::array<int, 3>> neighbourOffsets(bool connectivity26, bool forwa
   return out;
 }
 
+// Per-region values of a block: most blocks are uniform (one region), so the first entry is
+// stored inline. Three vectors a block cost 27 million allocations on a sparse 4.6e9-voxel scan,
+// most of the feature-size time.
+template <typename T>
+class OneOrMore {
+ public:
+  OneOrMore() = default;
+  OneOrMore(std::initializer_list<T> values) {
+    for (const T& v : values) push_back(v);
+  }
+  void push_back(const T& v) {
+    if (n_++ == 0) first_ = v;
+    else rest_.push_back(v);
+  }
+  T& operator[](std::size_t i) { return i == 0 ? first_ : rest_[i - 1]; }
+  const T& operator[](std::size_t i) const { return i == 0 ? first_ : rest_[i - 1]; }
+
+ private:
+  T first_{};
+  std::vector<T> rest_;
+  std::size_t n_ = 0;
+};
+
 // One block's local regions (phase A).
 struct BlockRegions {
   std::uint16_t count = 1;
-  std::unique_ptr<std::uint16_t[]> local;   // null: uniform
-  std::vector<std::uint8_t> materialClass;  // per local region
-  std::vector<std::uint32_t> size;
-  std::vector<std::uint8_t> border;
+  std::unique_ptr<std::uint16_t[]> local;  // null: uniform
+  OneOrMore<std::uint8_t> materialClass;   // per local region
+  OneOrMore<std::uint32_t> size;
+  OneOrMore<std::uint8_t> border;
 };
 
 class UnionFind {
@@ -88,6 +113,7 @@ class UnionFind {
       x = gp;
     }
   }
+  std::uint32_t parent(std::uint32_t x) const { return parent_[x].load(std::memory_order_relaxed); }
   // Links the larger root under the smaller, so every set's root is its smallest node whatever
   // the order of the unions.
   void unite(std::uint32_t a, std::uint32_t b) {
@@ -268,18 +294,21 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
   if (progress && progress->wasInterrupted(70)) throw io::Cancelled();
 
   // Phase C: number the regions by their smallest node, and sum their sizes.
+  // Every node's parent is itself or a smaller node (unite links under the smaller root, path
+  // halving only moves a node up its own path), so one ascending pass gives every node its
+  // root's region without a find() per node: linear, and cache-friendly on huge scans.
   fs.nodeRegion_.resize(static_cast<std::size_t>(nodes));
-  std::vector<std::uint32_t> regionOfRoot(static_cast<std::size_t>(nodes), 0);
   std::uint32_t regionCount = 0;
-  for (std::uint64_t n = 0; n < nodes; ++n)
-    if (uf.find(static_cast<std::uint32_t>(n)) == n) regionOfRoot[n] = regionCount++;
+  for (std::uint64_t n = 0; n < nodes; ++n) {
+    const std::uint32_t p = uf.parent(static_cast<std::uint32_t>(n));
+    fs.nodeRegion_[n] = p == n ? regionCount++ : fs.nodeRegion_[p];
+  }
   fs.regions_.assign(regionCount, Region{});
   for (std::int64_t b = 0; b < nBlocks; ++b) {
     const auto& br = blocks[b];
     for (std::uint16_t l = 0; l < br.count; ++l) {
       const std::uint32_t node = fs.nodeOffset_[b] + l;
-      const std::uint32_t region = regionOfRoot[uf.find(node)];
-      fs.nodeRegion_[node] = region;
+      const std::uint32_t region = fs.nodeRegion_[node];
       Region& reg = fs.regions_[region];
       reg.size += br.size[l];
       reg.materialClass = br.materialClass[l];
@@ -300,6 +329,11 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
       int w[3];
       for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
       const auto& e = table.at(b);
+      if (!e.leaf && !fs.local_[b]) {  // a tile or the background: one value, one region
+        const int sb = FeatureSize::sizeBin(fs.tag(fs.nodeRegion_[fs.nodeOffset_[b]]), options.minSize, options.maxSize);
+        h[static_cast<std::size_t>(sb) * 256 + dbin(e.value)] += static_cast<std::uint64_t>(w[0] * w[1] * w[2]);
+        continue;
+      }
       for (int x = 0; x < w[0]; ++x)
         for (int y = 0; y < w[1]; ++y)
           for (int z = 0; z < w[2]; ++z) {
