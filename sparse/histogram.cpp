@@ -13,16 +13,17 @@
 
 namespace ctvdb::sparse {
 
+// NaN bins to 0: clamp passes NaN through and converting it to int is undefined.
 int densityBin(double value, double vmin, double vmax) {
   if (!(vmax > vmin)) return 0;
   const double b = std::floor((value - vmin) * 256.0 / (vmax - vmin));
-  return static_cast<int>(std::clamp(b, 0.0, 255.0));
+  return b >= 0.0 ? static_cast<int>(std::min(b, 255.0)) : 0;
 }
 
 int gradientBin(double g, double gmax) {
   if (!(gmax > 0.0)) return 0;
   const double b = std::floor(g * 256.0 / gmax);
-  return static_cast<int>(std::clamp(b, 0.0, 255.0));
+  return b >= 0.0 ? static_cast<int>(std::min(b, 255.0)) : 0;
 }
 
 namespace {
