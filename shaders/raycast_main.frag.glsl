@@ -26,7 +26,7 @@ bool shadingNormal(Brick b, vec3 p, float t, float t0, int entryAxis, float entr
   }
 #endif
   vec3 g = gradientAt(b, p);
-  gradientLength = length(g);
+  gradientLength = safeLength(g);
   return normalFromGradient(g, n);
 }
 #endif
@@ -89,7 +89,7 @@ void main() {
 #elif defined(MODE_GM2D)
       // Classified by density and gradient magnitude; the clip layer only replaces the normal.
       vec3 g = gradientAt(b, p);
-      vec4 c = classify2d(texel, length(g) * uGradientMaxInv);
+      vec4 c = classify2d(texel, safeLength(g) * uGradientMaxInv);
       if (!(c.a > 0.0)) continue;
 #ifdef USE_SHADING
       vec3 n = vec3(0.0);
@@ -119,7 +119,7 @@ void main() {
 #endif
       if (!inLayer) {
         vec3 g = gradientAt(b, p);
-        c.a *= min(1.0, length(g) * uGradientMaxInv);
+        c.a *= min(1.0, safeLength(g) * uGradientMaxInv);
         if (!(c.a > 0.0)) continue;
 #ifdef USE_SHADING
         bool hasNormal = normalFromGradient(g, n);

@@ -7,9 +7,16 @@ vec3 shadePhong(vec3 rgb, vec3 normal, bool hasNormal, vec3 viewDir) {
   return rgb * (uLight.x + uLight.y * nl) + vec3(uLight.z * pow(nl, uLight.w));
 }
 
-// Normal = -gradient / |gradient|; none for a zero gradient.
+// Normal = -gradient / |gradient|; none for a zero gradient. Scaled by the largest component
+// first: the squared length of a gradient below about 1e-19 underflows in float, which would
+// leave a real (if tiny) gradient without a normal.
 bool normalFromGradient(vec3 g, out vec3 n) {
-  float len = length(g);
-  n = len > 0.0 ? -g / len : vec3(0.0);
-  return len > 0.0;
+  float m = max(abs(g.x), max(abs(g.y), abs(g.z)));
+  if (!(m > 0.0)) {
+    n = vec3(0.0);
+    return false;
+  }
+  vec3 s = g / m;
+  n = -s / length(s);
+  return true;
 }
