@@ -116,16 +116,24 @@ TEST(HistogramCommand, NoCacheWritesNoCache) {
   EXPECT_FALSE(fileExists(tmp.file("xdg")));
 }
 
+// Byte-identical CSVs and PNG for 1, 2 and 16 threads, on a generated phantom and (where the
+// shared data is) the walnut.
 TEST(HistogramCommand, IdenticalForOneTwoAndSixteenThreads) {
-  if (!fileExists(kWalnut)) GTEST_SKIP() << "no shared data";
   TempDir tmp;
-  std::string first;
-  for (int threads : {1, 2, 16}) {
-    const std::string prefix = tmp.file("t" + std::to_string(threads));
-    const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " histogram " + kWalnut + " --no-cache --out " + prefix);
-    ASSERT_EQ(r.exitCode, 0) << r.err;
-    const std::string csv = readText(prefix + "_2d.csv") + readText(prefix + "_1d.csv");
-    if (first.empty()) first = csv;
-    EXPECT_EQ(csv, first) << threads << " threads";
+  const std::string phantom = tmp.file("ph.mhd");
+  ASSERT_EQ(runCtvdb("phantom " + phantom + " --dims 72 60 50 --seed 5").exitCode, 0);
+  std::vector<std::string> scans{phantom};
+  if (fileExists(kWalnut)) scans.push_back(kWalnut);
+  for (const std::string& scan : scans) {
+    std::string first;
+    for (int threads : {1, 2, 16}) {
+      const std::string prefix = tmp.file("t" + std::to_string(threads));
+      const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " histogram " + scan + " --no-cache --out " + prefix);
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+      const auto png = readBytes(prefix + "_2d.png");
+      const std::string all = readText(prefix + "_2d.csv") + readText(prefix + "_1d.csv") + std::string(png.begin(), png.end());
+      if (first.empty()) first = all;
+      EXPECT_TRUE(all == first) << scan << ", " << threads << " threads";
+    }
   }
 }

@@ -58,16 +58,21 @@ TEST(LhCommand, WritesVdbCsvAndPng) {
   EXPECT_EQ(total, 40u * 30 * 20);
 }
 
-TEST(LhCommand, SameOutputForOneAndTwoThreadsAndOptionsApply) {
+// Byte-identical LH outputs (.vdb, histogram CSV and PNG) for 1, 2 and 16 threads.
+TEST(LhCommand, SameOutputForOneTwoAndSixteenThreadsAndOptionsApply) {
   TempDir tmp;
   const std::string scan = makeScan(tmp);
   const std::string opts = " --threshold 5 --step 0.25 --max-steps 8 --no-cache";
   ASSERT_EQ(runCtvdb("--threads 1 lh " + scan + " --out " + tmp.file("a") + opts).exitCode, 0);
-  const RunResult r = runCtvdb("--threads 2 lh " + scan + " --out " + tmp.file("b") + opts);
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_NE(r.err.find("threshold 5,"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("max steps 8"), std::string::npos) << r.err;
-  EXPECT_EQ(readText(tmp.file("a_hist.csv")), readText(tmp.file("b_hist.csv")));
+  for (int threads : {2, 16}) {
+    const std::string b = tmp.file("b" + std::to_string(threads));
+    const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " lh " + scan + " --out " + b + opts);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("threshold 5,"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("max steps 8"), std::string::npos) << r.err;
+    for (const char* ext : {"_hist.csv", "_hist.png", ".vdb"})
+      EXPECT_TRUE(readBytes(tmp.file("a") + ext) == readBytes(b + ext)) << threads << " threads: " << ext;
+  }
 }
 
 TEST(LhCommand, RejectsBadOptions) {

@@ -127,23 +127,24 @@ TEST(PoresCommand, VdbGridsReadByPyopenvdb) {
   EXPECT_EQ(rc, 0) << readText(out);
 }
 
-TEST(PoresCommand, IdenticalForOneAndTwoThreads) {
+// Byte-identical pores (.vdb, CSV, JSON) and feature-size histogram (CSV, PNG) for 1, 2 and 16
+// threads.
+TEST(PoresCommand, IdenticalForOneTwoAndSixteenThreads) {
   TempDir tmp;
   const std::string scan = makePhantom(tmp);
-  std::string csv1, json1;
-  for (int threads : {1, 2}) {
-    const std::string csv = tmp.file("t" + std::to_string(threads) + ".csv"),
-                      json = tmp.file("t" + std::to_string(threads) + ".json");
-    const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " pores " + scan + " --no-cache --csv " + csv +
-                                 " --json " + json);
+  std::vector<std::vector<unsigned char>> first;
+  for (int threads : {1, 2, 16}) {
+    const std::string t = tmp.file("t" + std::to_string(threads));
+    const RunResult r = runCtvdb("--threads " + std::to_string(threads) + " pores " + scan + " --no-cache --csv " + t +
+                                 ".csv --json " + t + ".json --vdb " + t + ".vdb --histogram " + t);
     ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::vector<std::vector<unsigned char>> outputs;
+    for (const char* ext : {".csv", ".json", ".vdb", "_fs.csv", "_fs.png"}) outputs.push_back(readBytes(t + ext));
     if (threads == 1) {
-      csv1 = readText(csv);
-      json1 = readText(json);
-      EXPECT_GE(lines(csv1).size(), 2u);
+      first = outputs;
+      EXPECT_GE(lines(readText(t + ".csv")).size(), 2u);
     } else {
-      EXPECT_EQ(readText(csv), csv1);
-      EXPECT_EQ(readText(json), json1);
+      for (std::size_t i = 0; i < outputs.size(); ++i) EXPECT_TRUE(outputs[i] == first[i]) << threads << " threads, output " << i;
     }
   }
 }

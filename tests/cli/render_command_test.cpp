@@ -177,3 +177,31 @@ TEST(RenderCommand, LhAndFsGlMatchTheReference) {
 }
 
 }  // namespace
+
+// Byte-identical PNGs for 1, 2 and 16 threads: the GL raycaster on llvmpipe (every mode family,
+// with jitter and a clip box) and the CPU reference.
+TEST(RenderCommand, IdenticalForOneTwoAndSixteenThreads) {
+  TempDir dir;
+  const std::string scan = makeScan(dir);
+  bool haveGl = true;
+  for (const char* mode : {"iso", "dvr-shaded", "gm-modulated", "lh", "fs"}) {
+    for (const char* engine : {"", " --reference"}) {
+      if (!*engine && !haveGl) continue;
+      const std::string common = std::string(" render ") + scan + " --mode " + mode +
+                                 " --size 40 32 --camera 30 20 1.8 --jitter --clip 2 2 2 30 25 17" + engine;
+      std::vector<unsigned char> first;
+      for (int threads : {1, 2, 16}) {
+        const std::string out = dir.file(std::string(mode) + std::to_string(threads) + (*engine ? "r" : "g") + ".png");
+        const RunResult r = runCtvdb("--threads " + std::to_string(threads) + common + " --out " + out);
+        if (!*engine && r.exitCode != 0 && r.err.find("OpenGL 4.5 unavailable") != std::string::npos) {
+          haveGl = false;
+          break;
+        }
+        ASSERT_EQ(r.exitCode, 0) << mode << engine << ": " << r.err;
+        const auto png = readBytes(out);
+        if (threads == 1) first = png;
+        else EXPECT_TRUE(png == first) << mode << engine << ", " << threads << " threads";
+      }
+    }
+  }
+}
