@@ -1,7 +1,7 @@
 // libFuzzer target: viewer session files (ui/panel/session.h, written on the viewer branch).
-// Written against the parse function that header is to have: parseSession(text, nameForErrors),
-// throwing io::InputError on a broken file, and formatSession for the round trip. Built only as
-// an explicit target (fuzz_session) once ui/panel/session.h exists.
+// parseSession(text, nameForErrors) throws io::InputError on a broken file; what it accepts must
+// survive formatSession and parseSession unchanged (Session::operator== compares every saved
+// field). Built only as an explicit target (fuzz_session) once ui/panel/session.h exists.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto session = panel::parseSession(text, "fuzz.session");
     // What it accepted must survive writing and reading back.
     const auto again = panel::parseSession(panel::formatSession(session), "again.session");
-    if (panel::formatSession(again) != panel::formatSession(session)) std::abort();
+    if (!(again == session)) std::abort();
   } catch (const io::InputError&) {
   }
   return 0;
