@@ -11,7 +11,12 @@
 #include <cctype>
 #include <cstring>
 #include <vector>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <streambuf>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -22,9 +27,9 @@ namespace {
 
 // OpenVDB's file header carries a random UUID (36 ASCII characters at byte 21, after the magic,
 // the file version, the library version and the grid-offsets flag), so two writes of the same
-// grids differ. ctvdb's outputs must not depend on anything but their content: the UUID is
-// replaced by one made from a hash of the rest of the file (still unique per content).
-constexpr long kUuidOffset = 8 + 4 + 4 + 4 + 1;
+// grids differ. ctvdb's outputs must depend on nothing but their content: the UUID is replaced by
+// one made from a hash of the rest of the file (still unique per content).
+constexpr std::int64_t kUuidOffset = 8 + 4 + 4 + 4 + 1;
 constexpr std::size_t kUuidChars = 36;
 
 bool looksLikeUuid(const char* u) {
@@ -34,6 +39,89 @@ bool looksLikeUuid(const char* u) {
   }
   return true;
 }
+
+// A seekable output stream buffer on a file descriptor that throws OutputError with the system's
+// reason when a write fails (io::File::write's ofstream fails silently, so a full disk left a
+// truncated file that was renamed into place). Archive::write seeks back to fill in grid offsets.
+class CheckedFileBuf : public std::streambuf {
+ public:
+  CheckedFileBuf(const std::string& path, const std::string& target) : target_(target), buffer_(1 << 16) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd_ < 0) throw io::OutputError(target_, std::string("cannot open the temporary file: ") + std::strerror(errno));
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  ~CheckedFileBuf() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  // Writes what is buffered, syncs and closes; throws OutputError.
+  void finish() {
+    drain();
+    const int fd = fd_;
+    fd_ = -1;
+    if (::fsync(fd) != 0 && errno != EINVAL) {
+      const int err = errno;
+      ::close(fd);
+      throw io::OutputError(target_, std::string("sync failed: ") + std::strerror(err));
+    }
+    if (::close(fd) != 0) throw io::OutputError(target_, std::string("close failed: ") + std::strerror(errno));
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    drain();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    std::streamsize done = 0;
+    while (done < n) {
+      if (pptr() == epptr()) drain();
+      const std::streamsize k = std::min<std::streamsize>(n - done, epptr() - pptr());
+      std::memcpy(pptr(), s + done, static_cast<std::size_t>(k));
+      pbump(static_cast<int>(k));
+      done += k;
+    }
+    return n;
+  }
+  int sync() override {
+    drain();
+    return 0;
+  }
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+    drain();
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? pos_ : end_;
+    if (base + off < 0) return pos_type(off_type(-1));
+    pos_ = base + off;
+    return pos_type(pos_);
+  }
+  pos_type seekpos(pos_type p, std::ios_base::openmode which) override {
+    return seekoff(off_type(p), std::ios_base::beg, which);
+  }
+
+ private:
+  void drain() {
+    const char* p = pbase();
+    std::size_t n = static_cast<std::size_t>(pptr() - pbase());
+    while (n > 0) {
+      const ssize_t k = ::pwrite(fd_, p, n, static_cast<off_t>(pos_));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw io::OutputError(target_, std::string("write failed: ") + std::strerror(k < 0 ? errno : EIO));
+      p += k;
+      n -= static_cast<std::size_t>(k);
+      pos_ += k;
+    }
+    end_ = std::max(end_, pos_);
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+
+  std::string target_;
+  std::vector<char> buffer_;
+  int fd_ = -1;
+  off_type pos_ = 0, end_ = 0;
+};
 
 void makeUuidDeterministic(const std::string& path, const std::string& target) {
   std::FILE* f = std::fopen(path.c_str(), "r+b");
@@ -57,39 +145,39 @@ void makeUuidDeterministic(const std::string& path, const std::string& target) {
     ok = ok && std::fseek(f, kUuidOffset, SEEK_SET) == 0 && std::fwrite(uuid, 1, kUuidChars, f) == kUuidChars;
   }
   if (std::fclose(f) != 0) ok = false;
-  if (!ok) throw io::OutputError(target, "write failed");
+  if (!ok) throw io::OutputError(target, std::string("write failed: ") + std::strerror(errno ? errno : EIO));
 }
 
-}  // namespace
-
-// io::File::write streams into an std::ofstream it never checks, so a full disk would leave a
-// truncated file that is renamed into place. Archive::write on a stream of our own, checked after
-// closing, writes the same bytes and notices.
-class CheckedArchive : public openvdb::io::Archive {
+// io::File::write is Archive::write on an ofstream it opens itself and never checks; this writes
+// the same bytes to a stream of ours.
+class StreamArchive : public openvdb::io::Archive {
  public:
   void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids) const {
     Archive::write(os, grids, /*seekable=*/true, openvdb::MetaMap());
   }
 };
 
+}  // namespace
+
 void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids) {
   io::AtomicFile out(path);
   {
-    std::ofstream os(out.tempPath(), std::ios_base::out | std::ios_base::binary | std::ios_base::trunc);
-    if (!os) throw io::OutputError(path, std::string("cannot open a temporary file: ") + std::strerror(errno));
+    CheckedFileBuf buf(out.tempPath(), path);
+    std::ostream os(&buf);
+    // A failed write throws from the buffer; with badbit in the mask the stream rethrows it.
+    os.exceptions(std::ios_base::badbit | std::ios_base::failbit);
     try {
-      CheckedArchive archive;
+      StreamArchive archive;
       archive.setCompression(openvdb::io::COMPRESS_BLOSC);
       archive.writeTo(os, grids);
+      os.flush();
+      buf.finish();
+    } catch (const io::OutputError&) {
+      throw;
     } catch (const std::exception& e) {
       throw io::OutputError(path, std::string("cannot write: ") + e.what());
     }
-    errno = 0;
-    os.close();
-    if (!os) throw io::OutputError(path, std::string("write failed: ") + (errno ? std::strerror(errno) : "stream error"));
   }
-  struct stat st {};
-  if (::stat(out.tempPath().c_str(), &st) != 0 || st.st_size == 0) throw io::OutputError(path, "write failed");
   makeUuidDeterministic(out.tempPath(), path);
   out.commitWritten();
 }

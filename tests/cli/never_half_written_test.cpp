@@ -51,26 +51,32 @@ std::int64_t sizeOf(const std::string& path) {
 }
 
 // Runs `ctvdb ARGS` in a child whose files may not grow past maxBytes (RLIMIT_FSIZE) and which
-// ignores SIGXFSZ, so a write past the limit fails with EFBIG as on a full disk.
+// ignores SIGXFSZ, so a write past the limit fails with EFBIG as on a full disk. stderr comes back
+// through a pipe (the limit applies to every file the child writes, a captured stderr too).
 RunResult runWithFileLimit(const std::string& args, rlim_t maxBytes) {
-  TempDir tmp;
-  const std::string out = tmp.file("out"), err = tmp.file("err");
-  const std::string cmd = "exec env CTVDB_QUIET=1 " + std::string(CTVDB_EXE) + " " + args + " >" + out + " 2>" + err;
-  // The captured stdout and stderr must not hit the limit: open them before lowering it.
+  const std::string cmd = "exec env CTVDB_QUIET=1 " + std::string(CTVDB_EXE) + " " + args + " >/dev/null";
+  int fds[2];
+  if (::pipe(fds) != 0) return {};
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ::close(fds[0]);
+    ::dup2(fds[1], 2);
+    ::close(fds[1]);
     ::signal(SIGXFSZ, SIG_IGN);
     const rlimit limit{maxBytes, maxBytes};
     ::setrlimit(RLIMIT_FSIZE, &limit);
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  ::close(fds[1]);
+  RunResult r;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(fds[0], buf, sizeof buf)) > 0) r.err.append(buf, static_cast<std::size_t>(n));
+  ::close(fds[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = readText(out);
-  r.err = readText(err);
   return r;
 }
 

@@ -183,15 +183,19 @@ TEST(RenderCommand, LhAndFsGlMatchTheReference) {
 TEST(RenderCommand, IdenticalForOneTwoAndSixteenThreads) {
   TempDir dir;
   const std::string scan = makeScan(dir);
+  const std::string tf2d = dir.file("t.tf2d");
+  writeText(tf2d, "transfer function definition.2D :\nnode: type: 2 1 color: 255 128 0 200\n    position: 40 0 150 256\n"
+                  "node: type: 2 0 color: 0 128 255 60\n    position: 0 100 256 156\nend TFD\n");
   bool haveGl = true;
-  for (const char* mode : {"iso", "dvr-shaded", "gm-modulated", "lh", "fs"}) {
+  for (const std::string mode : {"iso", "dvr-shaded", "gm-modulated", "gm2d", "lh", "fs"}) {
     for (const char* engine : {"", " --reference"}) {
       if (!*engine && !haveGl) continue;
-      const std::string common = std::string(" render ") + scan + " --mode " + mode +
-                                 " --size 40 32 --camera 30 20 1.8 --jitter --clip 2 2 2 30 25 17" + engine;
+      const std::string common = " render " + scan + " --mode " + mode +
+                                 " --size 40 32 --camera 30 20 1.8 --jitter --clip 2 2 2 30 25 17" + engine +
+                                 (mode == "gm2d" || mode == "lh" || mode == "fs" ? " --tf2d " + tf2d : "");
       std::vector<unsigned char> first;
       for (int threads : {1, 2, 16}) {
-        const std::string out = dir.file(std::string(mode) + std::to_string(threads) + (*engine ? "r" : "g") + ".png");
+        const std::string out = dir.file(mode + std::to_string(threads) + (*engine ? "r" : "g") + ".png");
         const RunResult r = runCtvdb("--threads " + std::to_string(threads) + common + " --out " + out);
         if (!*engine && r.exitCode != 0 && r.err.find("OpenGL 4.5 unavailable") != std::string::npos) {
           haveGl = false;
