@@ -1,9 +1,8 @@
 // Hard case: a scan of more than 2^32 voxels (12000 x 12000 x 32 = 4.608e9), almost all of it
 // background, so every module's index arithmetic (linear voxel and block indices, counts) runs
-// past int32 and uint32. The tree is built directly (two 64 x 64 x 16 blocks of material, each
-// with a 4^3 pore, one at the origin's end and one at the far corner, whose linear indices
-// exceed 2^32), so the test needs no dense copy. Each module is one named test; all share the
-// scan, built once.
+// past int32 and uint32 (one named test, a section per module). The tree is built directly (two
+// 64 x 64 x 16 blocks of material, each with a 4^3 pore, one at the origin's end and one at the
+// far corner, whose linear indices exceed 2^32), so the test needs no dense copy.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,7 +68,7 @@ const sparse::LeafStats& hugeStats() {
   return stats;
 }
 
-TEST(HugeExtent, ScanIsPast2To32Voxels) {
+void ScanIsPast2To32Voxels() {
   static_assert(kVoxels > (std::int64_t(1) << 32));
   EXPECT_EQ(hugeVolume().scan().voxelCount(), kVoxels);
   EXPECT_EQ(hugeVolume().blockCount(), 1500 * 1500 * 4);
@@ -77,7 +76,7 @@ TEST(HugeExtent, ScanIsPast2To32Voxels) {
   EXPECT_EQ(hugeVolume().value(kParts[1].px + 1, kParts[1].py + 1, kParts[1].pz + 1), 0);
 }
 
-TEST(HugeExtent, LeafStatsIndexTheFarCorner) {
+void LeafStatsIndexTheFarCorner() {
   const auto& s = hugeStats();
   ASSERT_EQ(s.blocks, (std::array<std::int64_t, 3>{1500, 1500, 4}));
   ASSERT_EQ(s.size(), 1500 * 1500 * 4);
@@ -102,7 +101,7 @@ TEST(HugeExtent, LeafStatsIndexTheFarCorner) {
   EXPECT_EQ(materialBlocks, want);
 }
 
-TEST(HugeExtent, HistogramCountsPast2To32) {
+void HistogramCountsPast2To32() {
   const auto h = sparse::computeHistograms(hugeVolume(), hugeStats().gradientMax);
   std::uint64_t total = 0;
   for (auto c : h.density) total += c;
@@ -117,7 +116,7 @@ TEST(HugeExtent, HistogramCountsPast2To32) {
   EXPECT_GT(h.at(0, 0), std::uint64_t(1) << 32);
 }
 
-TEST(HugeExtent, BlockTableCoordsRoundTrip) {
+void BlockTableCoordsRoundTrip() {
   const auto& grid = static_cast<const sparse::UInt8Grid&>(*hugeVolume().impl().grid);
   const sparse::BlockTable<sparse::UInt8Tree> table(grid.tree(), hugeVolume().scan().dims);
   ASSERT_EQ(table.size(), 1500 * 1500 * 4);
@@ -144,7 +143,7 @@ const sparse::FeatureSize& hugeFeatures() {
   return fs;
 }
 
-TEST(HugeExtent, FeatureSizeRegionsAndSizes) {
+void FeatureSizeRegionsAndSizes() {
   const auto& fs = hugeFeatures();
   // The outside air (one region through every block), two parts, two pores.
   std::int64_t sum = 0;
@@ -173,7 +172,7 @@ TEST(HugeExtent, FeatureSizeRegionsAndSizes) {
   EXPECT_EQ(histTotal, static_cast<std::uint64_t>(kVoxels));
 }
 
-TEST(HugeExtent, PoresFoundAndMeasuredAtTheFarCorner) {
+void PoresFoundAndMeasuredAtTheFarCorner() {
   sparse::PoreOptions o;
   o.airLevel = 0;
   o.materialLevel = kMaterial;
@@ -193,7 +192,7 @@ TEST(HugeExtent, PoresFoundAndMeasuredAtTheFarCorner) {
   }
 }
 
-TEST(HugeExtent, LhTracesOnlyTheParts) {
+void LhTracesOnlyTheParts() {
   sparse::LhOptions o;
   o.homogeneityThreshold = 10.0;
   const auto lh = sparse::computeLh(hugeVolume(), o);
@@ -207,6 +206,39 @@ TEST(HugeExtent, LhTracesOnlyTheParts) {
   EXPECT_EQ(lh.first(x, y, z), kMaterial);
   EXPECT_EQ(lh.second(x, y, z), 0.0);
   EXPECT_EQ(lh.first(kNx - 1, kNy - 1, kNz - 1), 0.0);
+}
+
+// One process for every module: under ctest each TEST is a process of its own, and each would
+// build the scan's leaf statistics and feature size again.
+TEST(HugeExtent, EveryModulePast2To32Voxels) {
+  {
+    SCOPED_TRACE("ScanIsPast2To32Voxels");
+    ScanIsPast2To32Voxels();
+  }
+  {
+    SCOPED_TRACE("LeafStatsIndexTheFarCorner");
+    LeafStatsIndexTheFarCorner();
+  }
+  {
+    SCOPED_TRACE("HistogramCountsPast2To32");
+    HistogramCountsPast2To32();
+  }
+  {
+    SCOPED_TRACE("BlockTableCoordsRoundTrip");
+    BlockTableCoordsRoundTrip();
+  }
+  {
+    SCOPED_TRACE("FeatureSizeRegionsAndSizes");
+    FeatureSizeRegionsAndSizes();
+  }
+  {
+    SCOPED_TRACE("PoresFoundAndMeasuredAtTheFarCorner");
+    PoresFoundAndMeasuredAtTheFarCorner();
+  }
+  {
+    SCOPED_TRACE("LhTracesOnlyTheParts");
+    LhTracesOnlyTheParts();
+  }
 }
 
 class HugeExtentGl : public gpu::GlContextTest {};
