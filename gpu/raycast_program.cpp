@@ -48,6 +48,7 @@ ShaderRecipe raycastFragmentRecipe(const RenderParams& params) {
   else if (preintegrated) r.units.push_back("classify_preint.glsl");
   else if (!iso) r.units.push_back("classify_1d.glsl");
   if (gradient) r.units.push_back(sobel ? "gradient_sobel.glsl" : "gradient.glsl");
+  if (gradient) r.units.push_back("safe_length.glsl");
   if (shading) r.units.push_back("shade_phong.glsl");
   if (illuminatedClip) r.units.push_back("clip_box.glsl");
   if (params.jitter) r.units.push_back("jitter.glsl");

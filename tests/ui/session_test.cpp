@@ -119,6 +119,8 @@ TEST(Session, BrokenSessionsNameTheFileAndTheProblem) {
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"fs": [{"kind": "solid", "x": 0, "y": 0, "w": 1, "h": 1, "rgba": [1, 1, 2, 1]}]}})", "[0,1]"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"gm": [{"kind": "solid", "y": 0, "w": 1, "h": 1, "rgba": [1, 1, 1, 1]}]}})", "tf2d.gm[0].x: missing"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf2d": {"xx": []}})", "tf2d.xx"},
+      // Found by the session fuzzer: a number past a double's range threw out_of_range, uncaught.
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "camera": {"distance": 8e99999}})", "not a valid session"},
   };
   for (const auto& c : cases) {
     try {

@@ -233,7 +233,7 @@ Session parseSession(const std::string& text, const std::string& nameForErrors) 
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers past a double
     // e.what() carries "line L, column C" for syntax errors.
     std::string what = e.what();
     const auto at = what.find("parse error");
