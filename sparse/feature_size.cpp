@@ -74,6 +74,21 @@ struct BlockRegions {
   std::vector<std::uint8_t> border;
 };
 
+// The block grid of the scan, for the phases that need no voxels.
+struct BlockGeometry {
+  std::array<std::int64_t, 3> dims_, blocks_;
+  const std::array<std::int64_t, 3>& dims() const { return dims_; }
+  bool inside(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+    return bx >= 0 && by >= 0 && bz >= 0 && bx < blocks_[0] && by < blocks_[1] && bz < blocks_[2];
+  }
+  std::int64_t index(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+    return (bz * blocks_[1] + by) * blocks_[0] + bx;
+  }
+  std::array<std::int64_t, 3> coords(std::int64_t i) const {
+    return {i % blocks_[0], (i / blocks_[0]) % blocks_[1], i / (blocks_[0] * blocks_[1])};
+  }
+};
+
 class UnionFind {
  public:
   explicit UnionFind(std::size_t n) : parent_(n) {
@@ -105,25 +120,16 @@ class UnionFind {
   std::vector<std::atomic<std::uint32_t>> parent_;
 };
 
-template <typename GridT>
-FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const LeafStats& stats,
-                             const FeatureSizeOptions& options, io::Interrupter* progress) {
-  using TreeT = typename GridT::TreeType;
+// Phase A for the blocks of layers [bz0, bz1): regions inside each block. Needs no halo.
+template <typename TreeT>
+void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t bz1, const LeafStats& stats,
+                  const ClassOf<typename TreeT::ValueType>& classOf, const std::vector<std::array<int, 3>>& offsets,
+                  std::vector<BlockRegions>& blocks) {
   using ValueT = typename TreeT::ValueType;
-  const BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
   const auto& dims = table.dims();
   const auto& nb = table.blocks();
-  const std::int64_t nBlocks = table.size();
-  const ClassOf<ValueT> classOf(options.thresholds, volume.info());
-  const auto offsets = neighbourOffsets(options.connectivity26, true);
-  // Across blocks every offset is needed: a pair of voxels in blocks b and b + D (D forward) may be
-  // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
-  const auto allOffsets = neighbourOffsets(options.connectivity26, false);
-  if (progress) progress->start("Feature size");
-
-  // Phase A: regions inside each block.
-  std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
+  const std::int64_t perLayer = nb[0] * nb[1];
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(bz0 * perLayer, bz1 * perLayer, 64), [&](const auto& r) {
     std::uint8_t cls[512];
     std::uint16_t parent[512];
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
@@ -191,7 +197,71 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
       out.count = count;
     }
   });
-  if (progress && progress->wasInterrupted(30)) throw io::Cancelled();
+}
+
+// The density x feature-size histogram of the blocks of layers [bz0, bz1).
+template <typename TreeT>
+void featureHistogram(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t bz1, const FeatureSize& fs,
+                      const DensityBins<typename TreeT::ValueType>& dbin, std::vector<std::uint64_t>& counts) {
+  using ValueT = typename TreeT::ValueType;
+  const auto& dims = table.dims();
+  const auto& nb = table.blocks();
+  const auto& options = fs.options();
+  const std::int64_t perLayer = nb[0] * nb[1];
+  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local([] { return std::vector<std::uint64_t>(65536, 0); });
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(bz0 * perLayer, bz1 * perLayer, 64), [&](const auto& r) {
+    auto& h = local.local();
+    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+      const auto bc = table.coords(b);
+      int w[3];
+      for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
+      const auto& e = table.at(b);
+      for (int x = 0; x < w[0]; ++x)
+        for (int y = 0; y < w[1]; ++y)
+          for (int z = 0; z < w[2]; ++z) {
+            const int o = (x << 6) | (y << 3) | z;
+            const std::uint32_t region = fs.nodeRegion_[fs.nodeOffset_[b] + (fs.local_[b] ? fs.local_[b][o] : 0u)];
+            const int sb = FeatureSize::sizeBin(fs.tag(region), options.minSize, options.maxSize);
+            const ValueT v = e.leaf ? e.leaf->buffer().data()[o] : e.value;
+            h[static_cast<std::size_t>(sb) * 256 + dbin(v)]++;
+          }
+    }
+  });
+  // Integer sums: the order of the merge cannot change the result.
+  for (const auto& h : local)
+    for (std::size_t k = 0; k < h.size(); ++k) counts[k] += h[k];
+}
+
+template <typename GridT>
+FeatureSize featureSizeTyped(ScanChunks& chunks, const ChunkPlan& plan, const LeafStats& stats,
+                             const FeatureSizeOptions& options, io::Interrupter* progress) {
+  using TreeT = typename GridT::TreeType;
+  using ValueT = typename TreeT::ValueType;
+  const VolumeInfo& info = chunks.header().info();
+  const std::array<std::int64_t, 3> dims = info.scan.dims;
+  const std::array<std::int64_t, 3> nb = {(dims[0] + 7) / 8, (dims[1] + 7) / 8, (dims[2] + 7) / 8};
+  const std::int64_t nBlocks = nb[0] * nb[1] * nb[2];
+  const ClassOf<ValueT> classOf(options.thresholds, info);
+  const auto offsets = neighbourOffsets(options.connectivity26, true);
+  // Across blocks every offset is needed: a pair of voxels in blocks b and b + D (D forward) may be
+  // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
+  const auto allOffsets = neighbourOffsets(options.connectivity26, false);
+  const std::int64_t chunkCount = static_cast<std::int64_t>(plan.chunks.size());
+  if (progress) progress->start("Feature size");
+
+  // Phase A, chunk by chunk: the regions inside each block (block-local, so no halo).
+  std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
+  for (std::int64_t c = 0; c < chunkCount; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, 0);
+    const Volume window = chunks.window(w[0], w[1]);
+    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims);
+    blockRegions(table, chunk[0], chunk[1], stats, classOf, offsets, blocks);
+    if (progress && progress->wasInterrupted(static_cast<int>(30 * (c + 1) / chunkCount))) throw io::Cancelled();
+  }
+  // The rest needs no voxels: the merge across block faces (chunk faces included) is one
+  // union-find over the blocks' border regions, numbered by their smallest node.
+  const BlockGeometry table{dims, nb};
 
   FeatureSize fs;
   fs.options_ = options;
@@ -290,30 +360,17 @@ FeatureSize featureSizeTyped(const GridT& grid, const Volume& volume, const Leaf
   for (std::int64_t b = 0; b < nBlocks; ++b) fs.local_[b] = std::move(blocks[b].local);
   blocks.clear();
 
-  // The density x feature-size histogram.
-  const DensityBins<ValueT> dbin(volume.info());
-  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local([] { return std::vector<std::uint64_t>(65536, 0); });
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 64), [&](const auto& r) {
-    auto& h = local.local();
-    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
-      const auto bc = table.coords(b);
-      int w[3];
-      for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
-      const auto& e = table.at(b);
-      for (int x = 0; x < w[0]; ++x)
-        for (int y = 0; y < w[1]; ++y)
-          for (int z = 0; z < w[2]; ++z) {
-            const int o = (x << 6) | (y << 3) | z;
-            const std::uint32_t region = fs.nodeRegion_[fs.nodeOffset_[b] + (fs.local_[b] ? fs.local_[b][o] : 0u)];
-            const int sb = FeatureSize::sizeBin(fs.tag(region), options.minSize, options.maxSize);
-            const ValueT v = e.leaf ? e.leaf->buffer().data()[o] : e.value;
-            h[static_cast<std::size_t>(sb) * 256 + dbin(v)]++;
-          }
-    }
-  });
+  // The density x feature-size histogram, chunk by chunk.
+  const DensityBins<ValueT> dbin(info);
   fs.histogram_.assign(65536, 0);
-  for (const auto& h : local)
-    for (std::size_t k = 0; k < h.size(); ++k) fs.histogram_[k] += h[k];
+  for (std::int64_t c = 0; c < chunkCount; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, 0);
+    const Volume window = chunks.window(w[0], w[1]);
+    const BlockTable<TreeT> wtable(static_cast<const GridT&>(*window.impl().grid).tree(), dims);
+    featureHistogram(wtable, chunk[0], chunk[1], fs, dbin, fs.histogram_);
+    if (progress && progress->wasInterrupted(70 + static_cast<int>(30 * (c + 1) / chunkCount))) throw io::Cancelled();
+  }
   if (progress) progress->end();
   return fs;
 }
@@ -324,7 +381,18 @@ FeatureSize computeFeatureSize(const Volume& volume, const LeafStats& stats, con
                                io::Interrupter* progress) {
   if (options.minSize < 1 || options.maxSize < options.minSize)
     throw std::invalid_argument("feature size: need 1 <= min size <= max size");
-  return visitGrid(volume, [&](const auto& grid) { return featureSizeTyped(grid, volume, stats, options, progress); });
+  const auto chunks = memoryChunks(volume);
+  return computeFeatureSize(*chunks, wholeScanPlan(volume.info()), stats, options, progress);
+}
+
+FeatureSize computeFeatureSize(ScanChunks& chunks, const ChunkPlan& plan, const LeafStats& stats,
+                               const FeatureSizeOptions& options, io::Interrupter* progress) {
+  if (options.minSize < 1 || options.maxSize < options.minSize)
+    throw std::invalid_argument("feature size: need 1 <= min size <= max size");
+  return visitGrid(chunks.header(), [&](const auto& grid) {
+    using GridT = std::decay_t<decltype(grid)>;
+    return featureSizeTyped<GridT>(chunks, plan, stats, options, progress);
+  });
 }
 
 }  // namespace ctvdb::sparse

@@ -23,6 +23,7 @@
 
 #include "io/progress.h"
 #include "sparse/leaf_stats.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -85,5 +86,12 @@ class FeatureSize {
 
 FeatureSize computeFeatureSize(const Volume& volume, const LeafStats& stats, const FeatureSizeOptions& options,
                                io::Interrupter* progress = nullptr);
+// The same, bit for bit, reading one chunk window at a time: the regions inside each block need
+// only the block's voxels, the merge across block (and chunk) faces is one union-find over the
+// blocks' regions with no voxels in memory, and the histogram is a second pass over the chunks.
+// The labels themselves (a 16-bit label per voxel of the blocks that hold two classes, a few
+// words per block) stay in memory.
+FeatureSize computeFeatureSize(ScanChunks& chunks, const ChunkPlan& plan, const LeafStats& stats,
+                               const FeatureSizeOptions& options, io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "io/sub_progress.h"
 #include "sparse/block_gradient.h"
 #include "sparse/density_bins.h"
 #include "sparse/volume_grid.h"
@@ -27,8 +28,11 @@ int gradientBin(double g, double gmax) {
 
 namespace {
 
+// Adds the blocks of layers [bz0, bz1) to counts (kBins * kBins, g_bin * kBins + d_bin); `volume`
+// holds those layers and one layer of halo on each side.
 template <typename GridT>
-Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax, io::Interrupter* progress) {
+void histogramsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::int64_t bz1, double gmax,
+                     std::vector<std::uint64_t>& counts, io::Interrupter* progress) {
   using TreeT = typename GridT::TreeType;
   using ValueT = typename TreeT::ValueType;
   using W = GatherType<ValueT>;
@@ -39,18 +43,20 @@ Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax,
   const DensityBins<ValueT> dbin(info);
   const double gradientScale = info.scale;  // stored units to values as read
   const bool flatGradients = !(gmax > 0.0);
+  const auto& nb = table.blocks();
+  const std::int64_t layers = bz1 - bz0;
 
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(
       [] { return std::vector<std::uint64_t>(static_cast<std::size_t>(kBins) * kBins, 0); });
-  const std::int64_t n = table.size();
+  const std::int64_t n = nb[0] * nb[1] * layers;
   std::atomic<std::int64_t> done{0};
   std::atomic<bool> cancelled{false};
-  if (progress) progress->start("Histograms");
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
     auto& h = local.local();
     PaddedBlock<W> p;
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
-      const auto b = table.coordsZFastest(i);
+      // Z fastest inside the layers, as BlockTable::coordsZFastest.
+      const std::array<std::int64_t, 3> b = {i / (layers * nb[1]), (i / layers) % nb[1], bz0 + i % layers};
       visitBlockGradients(
           table, b[0], b[1], b[2], scale, p,
           [&](ValueT value, std::int64_t count) { h[dbin(value)] += static_cast<std::uint64_t>(count); },
@@ -65,27 +71,43 @@ Histograms histogramsTyped(const GridT& grid, const Volume& volume, double gmax,
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;
   });
-  if (progress) progress->end();
   if (cancelled) throw io::Cancelled();
-
-  Histograms out;
-  out.valueMin = info.minValue;
-  out.valueMax = info.maxValue;
-  out.gradientMax = gmax;
-  out.densityGradient.assign(static_cast<std::size_t>(kBins) * kBins, 0);
   // Integer sums: the order of the merge cannot change the result.
   for (const auto& h : local)
-    for (std::size_t k = 0; k < h.size(); ++k) out.densityGradient[k] += h[k];
-  out.density.assign(kBins, 0);
-  for (int g = 0; g < kBins; ++g)
-    for (int d = 0; d < kBins; ++d) out.density[d] += out.densityGradient[static_cast<std::size_t>(g) * kBins + d];
-  return out;
+    for (std::size_t k = 0; k < h.size(); ++k) counts[k] += h[k];
 }
 
 }  // namespace
 
 Histograms computeHistograms(const Volume& volume, double gradientMax, io::Interrupter* progress) {
-  return visitGrid(volume, [&](const auto& grid) { return histogramsTyped(grid, volume, gradientMax, progress); });
+  const auto chunks = memoryChunks(volume);
+  return computeHistograms(*chunks, wholeScanPlan(volume.info()), gradientMax, progress);
+}
+
+Histograms computeHistograms(ScanChunks& chunks, const ChunkPlan& plan, double gradientMax, io::Interrupter* progress) {
+  constexpr int kBins = Histograms::kBins;
+  const VolumeInfo& info = chunks.header().info();
+  Histograms out;
+  out.valueMin = info.minValue;
+  out.valueMax = info.maxValue;
+  out.gradientMax = gradientMax;
+  out.densityGradient.assign(static_cast<std::size_t>(kBins) * kBins, 0);
+  if (progress) progress->start("Histograms");
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  for (std::int64_t c = 0; c < count; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, 1);  // the gradient's one-voxel apron
+    const Volume window = chunks.window(w[0], w[1]);
+    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+    visitGrid(window, [&](const auto& grid) {
+      histogramsTyped(grid, window, chunk[0], chunk[1], gradientMax, out.densityGradient, sub.get());
+    });
+  }
+  if (progress) progress->end();
+  out.density.assign(kBins, 0);
+  for (int g = 0; g < kBins; ++g)
+    for (int d = 0; d < kBins; ++d) out.density[d] += out.densityGradient[static_cast<std::size_t>(g) * kBins + d];
+  return out;
 }
 
 }  // namespace ctvdb::sparse

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/progress.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -36,5 +37,8 @@ int gradientBin(double g, double gmax);
 
 // gradientMax is the scan's largest gradient magnitude (LeafStats::gradientMax).
 Histograms computeHistograms(const Volume& volume, double gradientMax, io::Interrupter* progress = nullptr);
+// The same, bit for bit, one chunk window (with one layer of halo) at a time.
+Histograms computeHistograms(ScanChunks& chunks, const ChunkPlan& plan, double gradientMax,
+                             io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

@@ -169,9 +169,11 @@ class SlabBuilder {
   std::optional<double> airBelow_;
 };
 
+// Slices [bz0 * 8, bz1 * 8) of the scan; the content hash only for the whole scan (bz0 == 0 and
+// bz1 == all layers), else onSlab sees each slab's voxels as read.
 template <typename SrcT, typename GridT>
 Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, double offset,
-                   double scale) {
+                   double scale, std::int64_t bz0, std::int64_t bz1, const SlabFn& onSlab) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
@@ -197,13 +199,9 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   std::vector<BlockResult<LeafT>> blocks(static_cast<std::size_t>(nbx * nby));
   SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow);
 
-  XXH3_state_t* hash = XXH3_createState();
-  XXH3_64bits_reset(hash);
-  XXH3_64bits_update(hash, &scan.dims, sizeof(scan.dims));
-  const int typeCode = static_cast<int>(scan.type);
-  XXH3_64bits_update(hash, &typeCode, sizeof(typeCode));
-  if (options.airBelow) XXH3_64bits_update(hash, &*options.airBelow, sizeof(double));
-  if (options.quantize) XXH3_64bits_update(hash, "quantized", 9);
+  bz1 = std::min(bz1, nbz);
+  const bool whole = bz0 == 0 && bz1 == nbz;
+  ContentHash hash(scan, options);
 
   auto readSlab = [&](std::int64_t bz, std::vector<SrcT>& buf) {
     const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
@@ -215,13 +213,15 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   double maxError = 0.0;
   auto acc = grid->getAccessor();
   if (progress) progress->start("Reading scan");
-  readSlab(0, buffers[0]);
-  for (std::int64_t bz = 0; bz < nbz; ++bz) {
+  if (bz0 < bz1) readSlab(bz0, buffers[bz0 % 2]);
+  for (std::int64_t bz = bz0; bz < bz1; ++bz) {
     std::vector<SrcT>& slab = buffers[bz % 2];
     std::future<void> next;
-    if (bz + 1 < nbz) next = std::async(std::launch::async, readSlab, bz + 1, std::ref(buffers[(bz + 1) % 2]));
+    if (bz + 1 < bz1) next = std::async(std::launch::async, readSlab, bz + 1, std::ref(buffers[(bz + 1) % 2]));
     const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
-    XXH3_64bits_update(hash, slab.data(), static_cast<std::size_t>(nz * scan.sliceVoxels()) * sizeof(SrcT));
+    const std::size_t slabBytes = static_cast<std::size_t>(nz * scan.sliceVoxels()) * sizeof(SrcT);
+    if (whole) hash.update(slab.data(), slabBytes);
+    if (onSlab) onSlab(bz, slab.data(), slabBytes);
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbx * nby, 16), [&](const auto& r) {
       for (std::int64_t b = r.begin(); b != r.end(); ++b) {
         blocks[b] = BlockResult<LeafT>();
@@ -244,14 +244,10 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
       }
     }
     if (next.valid()) next.get();
-    if (progress && progress->wasInterrupted(io::percentOf(bz + 1, nbz))) {
-      XXH3_freeState(hash);
-      throw io::Cancelled();
-    }
+    if (progress && progress->wasInterrupted(io::percentOf(bz + 1 - bz0, bz1 - bz0))) throw io::Cancelled();
   }
   if (progress) progress->end();
-  const std::uint64_t contentHash = XXH3_64bits_digest(hash);
-  XXH3_freeState(hash);
+  const std::uint64_t contentHash = whole ? hash.digest() : 0;
 
   if (nonFinite > 0) {
     const std::int64_t nx = scan.dims[0], ny = scan.dims[1];
@@ -312,23 +308,57 @@ std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progr
 
 }  // namespace
 
+ContentHash::ContentHash(const io::ScanInfo& scan, const IngestOptions& options) : state_(XXH3_createState()) {
+  auto* s = static_cast<XXH3_state_t*>(state_);
+  XXH3_64bits_reset(s);
+  XXH3_64bits_update(s, &scan.dims, sizeof(scan.dims));
+  const int typeCode = static_cast<int>(scan.type);
+  XXH3_64bits_update(s, &typeCode, sizeof(typeCode));
+  if (options.airBelow) XXH3_64bits_update(s, &*options.airBelow, sizeof(double));
+  if (options.quantize) XXH3_64bits_update(s, "quantized", 9);
+}
+ContentHash::~ContentHash() { XXH3_freeState(static_cast<XXH3_state_t*>(state_)); }
+void ContentHash::update(const void* data, std::size_t bytes) {
+  XXH3_64bits_update(static_cast<XXH3_state_t*>(state_), data, bytes);
+}
+std::uint64_t ContentHash::digest() const { return XXH3_64bits_digest(static_cast<XXH3_state_t*>(state_)); }
+
 double defaultBackground(io::VoxelType) { return 0.0; }
 
-Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
+namespace {
+
+Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, std::int64_t bz0,
+                   std::int64_t bz1, const SlabFn& onSlab) {
   initializeGrids();
   switch (source.info().type) {
-    case io::VoxelType::UInt8: return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0);
-    case io::VoxelType::Int16: return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0);
-    case io::VoxelType::UInt16: return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0);
+    case io::VoxelType::UInt8:
+      return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab);
+    case io::VoxelType::Int16:
+      return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0, bz0, bz1, onSlab);
+    case io::VoxelType::UInt16:
+      return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab);
     case io::VoxelType::Float32:
       if (options.quantize) {
+        if (bz0 != 0 || bz1 < (source.info().dims[2] + 7) / 8)
+          throw io::InputError(source.path(), "--quantize needs the whole scan's range: it cannot be read in chunks");
         const auto range = floatRange(source, progress);
         const double scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
-        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale);
+        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale, bz0, bz1, onSlab);
       }
-      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0);
+      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab);
   }
   throw io::InputError(source.path(), "unsupported voxel type");
+}
+
+}  // namespace
+
+Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress) {
+  return ingestRange(source, options, progress, 0, (source.info().dims[2] + 7) / 8, {});
+}
+
+Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
+                    const SlabFn& onSlab, io::Interrupter* progress) {
+  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab);
 }
 
 }  // namespace ctvdb::sparse

@@ -1,6 +1,9 @@
 // Builds a Volume from a SliceSource, slab by slab (8 slices, one leaf thick): each slab's 8^3
 // blocks become leaves, tiles or nothing in parallel, so the scan is never held densely.
 #pragma once
+#include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "io/progress.h"
@@ -19,6 +22,29 @@ struct IngestOptions {
 
 // Throws io::InputError for bad data (truncation, NaN or Inf in float scans) and io::Cancelled.
 Volume ingest(io::SliceSource& source, const IngestOptions& options = {}, io::Interrupter* progress = nullptr);
+
+// Slices [z0 / 8 * 8, z1) only, whole slabs (a window of a scan worked on in chunks): the Volume has
+// the scan's dims and transform and a tree of just those slices; its minValue and maxValue are
+// those slices', its contentHash 0. onSlab, if given, sees each slab's voxels as read (before any
+// conversion) in z order: layer bz, its bytes. Not with --quantize on float scans (InputError).
+using SlabFn = std::function<void(std::int64_t bz, const void* data, std::size_t bytes)>;
+Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
+                    const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr);
+
+// The content hash of a scan (Volume::info().contentHash): XXH3 over the dims, the type, the
+// options that change the voxels, then every slab's voxels as read, in z order.
+class ContentHash {
+ public:
+  ContentHash(const io::ScanInfo& scan, const IngestOptions& options);
+  ~ContentHash();
+  ContentHash(const ContentHash&) = delete;
+  ContentHash& operator=(const ContentHash&) = delete;
+  void update(const void* data, std::size_t bytes);
+  std::uint64_t digest() const;
+
+ private:
+  void* state_;
+};
 
 // The background used for a scan of this type, as a value as read (0 for all types).
 double defaultBackground(io::VoxelType type);

@@ -6,35 +6,34 @@
 #include <atomic>
 #include <limits>
 
+#include "io/sub_progress.h"
 #include "sparse/block_gradient.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
 namespace {
 
+// Fills the blocks of layers [bz0, bz1) of `stats` (sized for the whole scan) from `volume`,
+// which holds those layers and one layer of halo on each side.
 template <typename GridT>
-LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* progress) {
+void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::int64_t bz1, LeafStats& stats,
+                std::vector<double>& blockGradientMax, io::Interrupter* progress) {
   using TreeT = typename GridT::TreeType;
   using W = GatherType<typename TreeT::ValueType>;
   const BlockTable<TreeT> table(grid.tree(), volume.scan().dims);
   const GradientScale scale(volume.scan().spacing);
   const VolumeInfo& info = volume.info();
-
-  LeafStats stats;
-  stats.blocks = table.blocks();
-  const std::int64_t n = table.size();
-  stats.minValue.assign(n, 0.f);
-  stats.maxValue.assign(n, 0.f);
-  stats.maxGradient.assign(n, 0.f);
-  std::vector<double> blockGradientMax(n, 0.0);
+  const auto& nb = table.blocks();
+  const std::int64_t layers = bz1 - bz0;
+  const std::int64_t n = nb[0] * nb[1] * layers;
 
   std::atomic<std::int64_t> done{0};
   std::atomic<bool> cancelled{false};
-  if (progress) progress->start("Leaf statistics");
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
     PaddedBlock<W> p;
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
-      const auto b = table.coordsZFastest(i);
+      // Z fastest inside the layers, as BlockTable::coordsZFastest.
+      const std::array<std::int64_t, 3> b = {i / (layers * nb[1]), (i / layers) % nb[1], bz0 + i % layers};
       double lo = std::numeric_limits<double>::infinity(), hi = -lo, g = 0.0;
       visitBlockGradients(
           table, b[0], b[1], b[2], scale, p,
@@ -54,16 +53,40 @@ LeafStats statsTyped(const GridT& grid, const Volume& volume, io::Interrupter* p
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;
   });
-  if (progress) progress->end();
   if (cancelled) throw io::Cancelled();
-  for (double g : blockGradientMax) stats.gradientMax = std::max(stats.gradientMax, g);
-  return stats;
 }
 
 }  // namespace
 
 LeafStats computeLeafStats(const Volume& volume, io::Interrupter* progress) {
-  return visitGrid(volume, [&](const auto& grid) { return statsTyped(grid, volume, progress); });
+  const auto chunks = memoryChunks(volume);
+  return computeLeafStats(*chunks, wholeScanPlan(volume.info()), progress);
+}
+
+LeafStats computeLeafStats(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress) {
+  const VolumeInfo& info = chunks.header().info();
+  LeafStats stats;
+  for (int a = 0; a < 3; ++a) stats.blocks[a] = (info.scan.dims[a] + 7) / 8;
+  const std::int64_t n = stats.size();
+  stats.minValue.assign(n, 0.f);
+  stats.maxValue.assign(n, 0.f);
+  stats.maxGradient.assign(n, 0.f);
+  std::vector<double> blockGradientMax(n, 0.0);
+  if (progress) progress->start("Leaf statistics");
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  for (std::int64_t c = 0; c < count; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, 1);  // the gradient's one-voxel apron
+    const Volume window = chunks.window(w[0], w[1]);
+    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+    visitGrid(window, [&](const auto& grid) {
+      statsTyped(grid, window, chunk[0], chunk[1], stats, blockGradientMax, sub.get());
+    });
+  }
+  if (progress) progress->end();
+  // The maximum of the blocks' maxima: the same whatever the chunks.
+  for (double g : blockGradientMax) stats.gradientMax = std::max(stats.gradientMax, g);
+  return stats;
 }
 
 }  // namespace ctvdb::sparse

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/progress.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -29,5 +30,7 @@ struct LeafStats {
 };
 
 LeafStats computeLeafStats(const Volume& volume, io::Interrupter* progress = nullptr);
+// The same, bit for bit, one chunk window (with one layer of halo) at a time.
+LeafStats computeLeafStats(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

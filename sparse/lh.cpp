@@ -14,6 +14,7 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/sub_progress.h"
 #include "sparse/block_gradient.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/density_bins.h"
@@ -157,8 +158,8 @@ struct LocalCounts {
 };
 
 template <typename GridT>
-std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume, double threshold, const LhOptions& o,
-                                        io::Interrupter* progress) {
+std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::int64_t bz1,
+                                        double threshold, const LhOptions& o, io::Interrupter* progress) {
   using TreeT = typename GridT::TreeType;
   using LeafT = typename TreeT::LeafNodeType;
   using ValueT = typename TreeT::ValueType;
@@ -176,6 +177,8 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   auto firstTree = std::make_shared<TreeT>(grid.tree());
   auto secondTree = std::make_shared<TreeT>(grid.tree());
   const std::int64_t n = table.size();
+  const std::int64_t perLayer = table.blocks()[0] * table.blocks()[1];
+  const std::int64_t begin = bz0 * perLayer, end = bz1 * perLayer;  // the blocks of layers [bz0, bz1)
   std::vector<LeafT*> outFirst(n, nullptr), outSecond(n, nullptr);
   auto mapLeaves = [&](TreeT& tree, std::vector<LeafT*>& out) {
     for (auto leaf = tree.beginLeaf(); leaf; ++leaf) {
@@ -193,8 +196,7 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   tbb::enumerable_thread_specific<SampleWindow<TreeT>> windows;
   std::atomic<std::int64_t> done{0};
   std::atomic<bool> cancelled{false};
-  if (progress) progress->start("LH values");
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 16), [&](const auto& r) {
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(begin, end, 16), [&](const auto& r) {
     if (cancelled) return;
     LocalCounts& counts = local.local();
     auto& hist = counts.histogram;
@@ -279,9 +281,8 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
           }
     }
     const std::int64_t dn = done.fetch_add(r.size()) + r.size();
-    if (progress && progress->wasInterrupted(io::percentOf(dn, n))) cancelled = true;
+    if (progress && progress->wasInterrupted(io::percentOf(dn, end - begin))) cancelled = true;
   });
-  if (progress) progress->end();
   if (cancelled) {
     for (std::int64_t i = 0; i < n; ++i) {
       delete newFirst[i];
@@ -292,6 +293,13 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
   for (std::int64_t i = 0; i < n; ++i) {
     if (newFirst[i]) firstTree->addLeaf(newFirst[i]);
     if (newSecond[i]) secondTree->addLeaf(newSecond[i]);
+  }
+  if (begin > 0 || end < n) {  // a chunk: keep only its own layers (whole leaves, no halo)
+    const openvdb::CoordBBox own(openvdb::Coord(-8, -8, static_cast<int>(bz0 * 8)),
+                                 openvdb::Coord(static_cast<int>(dims[0] + 8), static_cast<int>(dims[1] + 8),
+                                                static_cast<int>(bz1 * 8 - 1)));
+    firstTree->clip(own);
+    secondTree->clip(own);
   }
 
   auto impl = std::make_shared<LhVolume::Impl>();
@@ -322,11 +330,25 @@ std::shared_ptr<LhVolume::Impl> lhTyped(const GridT& grid, const Volume& volume,
 
 }  // namespace
 
-LhVolume computeLh(const Volume& volume, const LhOptions& options, io::Interrupter* progress,
-                   const Histograms* histograms) {
+namespace {
+
+void checkLhOptions(const LhOptions& options) {
   if (!(options.stepSize > 0.0) || !std::isfinite(options.stepSize))
     throw std::invalid_argument("LH step size must be positive");
   if (options.maxSteps < 1) throw std::invalid_argument("LH max steps must be at least 1");
+}
+
+}  // namespace
+
+std::int64_t lhHaloLayers(const LhOptions& options) {
+  // The trace's reach, plus the trilinear sample's and its gradient's neighbourhood (2 voxels).
+  const double reach = options.maxSteps * options.stepSize + 2.0;
+  return static_cast<std::int64_t>(std::ceil(reach / 8.0));
+}
+
+LhVolume computeLh(const Volume& volume, const LhOptions& options, io::Interrupter* progress,
+                   const Histograms* histograms) {
+  checkLhOptions(options);
   double threshold = options.homogeneityThreshold;
   if (!(threshold >= 0.0)) {
     if (histograms) {
@@ -337,8 +359,49 @@ LhVolume computeLh(const Volume& volume, const LhOptions& options, io::Interrupt
       threshold = deriveHomogeneityThreshold(volume, h);
     }
   }
-  return LhVolume(
-      visitGrid(volume, [&](const auto& grid) { return lhTyped(grid, volume, threshold, options, progress); }));
+  const std::int64_t layers = (volume.scan().dims[2] + 7) / 8;
+  if (progress) progress->start("LH values");
+  LhVolume out(visitGrid(volume, [&](const auto& grid) {
+    return lhTyped(grid, volume, 0, layers, threshold, options, progress);
+  }));
+  if (progress) progress->end();
+  return out;
+}
+
+LhVolume computeLh(ScanChunks& chunks, const ChunkPlan& plan, const LhOptions& options, const Histograms& histograms,
+                   io::Interrupter* progress, const LhChunkFn& onChunk) {
+  checkLhOptions(options);
+  const Volume& header = chunks.header();
+  const double threshold =
+      options.homogeneityThreshold >= 0.0 ? options.homogeneityThreshold : deriveHomogeneityThreshold(header, histograms);
+  const std::int64_t halo = lhHaloLayers(options);
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  std::shared_ptr<LhVolume::Impl> total;
+  if (progress) progress->start("LH values");
+  for (std::int64_t c = 0; c < count; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(header.info(), chunk, halo);
+    const Volume window = chunks.window(w[0], w[1]);
+    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+    auto part = visitGrid(window, [&](const auto& grid) {
+      return lhTyped(grid, window, chunk[0], chunk[1], threshold, options, sub.get());
+    });
+    if (onChunk) onChunk(LhVolume(part), chunk[0] * 8, std::min(chunk[1] * 8, header.scan().dims[2]));
+    if (!total) {
+      total = part;
+      if (count > 1) {  // the grids of more than one chunk are not kept
+        total->first = total->first->copyGridWithNewTree();
+        total->second = total->second->copyGridWithNewTree();
+      }
+      continue;
+    }
+    // Integer sums: the same whatever the chunks.
+    for (std::size_t k = 0; k < total->histogram.size(); ++k) total->histogram[k] += part->histogram[k];
+    total->traced += part->traced;
+    total->limited += part->limited;
+  }
+  if (progress) progress->end();
+  return LhVolume(total);
 }
 
 namespace {
@@ -416,7 +479,7 @@ LhError lhError(const LhVolume& test, const LhVolume& reference, const Volume& v
   });
 }
 
-void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& path) {
+void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& path, io::Interrupter* progress) {
   initializeGrids();
   const auto& impl = lh.impl();
   const std::vector<openvdb::FloatGrid::Ptr> floats = visitLhGrids(lh, [&](const auto& f, const auto& s) {
@@ -438,7 +501,7 @@ void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& pat
     g->insertMeta("units", openvdb::StringMetadata(scan.units));
     grids.push_back(g);
   }
-  writeGridsAtomically(path, grids);
+  writeGridsAtomically(path, grids, progress);
 }
 
 }  // namespace ctvdb::sparse

@@ -20,12 +20,14 @@
 // histogram and the counters are integer sums.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "io/progress.h"
 #include "sparse/histogram.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -78,6 +80,18 @@ class LhVolume {
 LhVolume computeLh(const Volume& volume, const LhOptions& options, io::Interrupter* progress = nullptr,
                    const Histograms* histograms = nullptr);
 
+// Block layers of halo a chunk needs: the trace length (maxSteps x stepSize voxels) plus the
+// trilinear sample's and its gradient's 2 voxels, rounded up to whole layers.
+std::int64_t lhHaloLayers(const LhOptions& options);
+
+// LH over chunks, each window read with lhHaloLayers of halo: the histogram and the counters
+// equal one whole pass, bit for bit. onChunk sees each chunk's LH values (its grids hold the
+// chunk's own slices [z0, z1), nothing else) while the chunk is in memory; with more than one
+// chunk the returned LhVolume keeps the totals and empty grids.
+using LhChunkFn = std::function<void(const LhVolume& chunk, std::int64_t z0, std::int64_t z1)>;
+LhVolume computeLh(ScanChunks& chunks, const ChunkPlan& plan, const LhOptions& options, const Histograms& histograms,
+                   io::Interrupter* progress = nullptr, const LhChunkFn& onChunk = {});
+
 // The difference of two LH volumes of the same scan, in values as read: the largest absolute
 // difference of either value over all voxels, and the mean absolute difference of both values over
 // the voxels whose pair in `reference` is not (v, v) (the boundary voxels that moved).
@@ -90,6 +104,6 @@ LhError lhError(const LhVolume& test, const LhVolume& reference, const Volume& v
 
 // Writes FloatGrids "lh_first" and "lh_second" (values as read) with the scan's transform and the
 // LH parameters as metadata, atomically. Throws io::OutputError.
-void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& path);
+void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& path, io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

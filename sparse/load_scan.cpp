@@ -1,5 +1,7 @@
 #include "sparse/load_scan.h"
 
+#include <cstdio>
+
 #include "io/input_error.h"
 #include "io/open_scan.h"
 #include "sparse/vdb_file.h"
@@ -19,6 +21,55 @@ Volume loadScan(const std::string& path, const LoadOptions& options, io::Interru
   volume.impl().info.sourcePath = path;  // the file the user named, not a header's data file
   volume.impl().info.sourceFormat = io::toString(format == io::ScanFormat::Unknown ? io::ScanFormat::Raw : format);
   return volume;
+}
+
+namespace {
+
+std::string planNote(const char* from, const ChunkPlan& plan, std::int64_t budgetBytes) {
+  char note[320];
+  std::snprintf(note, sizeof(note),
+                "out of core (%s): %zu chunks of %lld block layers (%lld slices), about %.0f MB a window, budget %.0f MB%s",
+                from, plan.chunks.size(), static_cast<long long>(plan.blockLayers),
+                static_cast<long long>(plan.blockLayers * 8), plan.windowBytes / 1048576.0, budgetBytes / 1048576.0,
+                plan.fits ? "" : " (too small: one layer per chunk)");
+  return note;
+}
+
+}  // namespace
+
+OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, std::int64_t budgetBytes,
+                          io::Interrupter* progress) {
+  OpenedScan out;
+  const io::ScanFormat format = io::detectScanFormat(path);
+  std::unique_ptr<ScanChunks> chunks;
+  const char* from = "";
+  if (format == io::ScanFormat::Vdb) {
+    if (!options.ingest.airBelow && !options.ingest.quantize) {
+      try {
+        chunks = vdbFileChunks(path);
+        from = "delay-loaded .vdb";
+      } catch (const io::InputError&) {
+        chunks.reset();  // a foreign FloatGrid, or not readable: loadScan below says why
+      }
+    }
+  } else if (!(options.ingest.quantize)) {
+    chunks = sourceChunks(path, options);  // reads the header only
+    from = "streamed from the reader";
+  }
+  if (chunks) {
+    ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, 1);
+    if (!plan.whole()) {
+      out.note = planNote(from, plan, budgetBytes);
+      out.chunks = std::move(chunks);
+      out.plan = std::move(plan);
+      return out;
+    }
+    chunks.reset();
+  }
+  Volume volume = loadScan(path, options, progress);
+  out.plan = wholeScanPlan(volume.info());
+  out.chunks = memoryChunks(volume);
+  return out;
 }
 
 }  // namespace ctvdb::sparse

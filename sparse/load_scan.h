@@ -6,6 +6,7 @@
 #include "io/progress.h"
 #include "io/raw_reader.h"
 #include "sparse/ingest.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -17,5 +18,24 @@ struct LoadOptions {
 
 // Throws io::InputError naming the file and the problem.
 Volume loadScan(const std::string& path, const LoadOptions& options = {}, io::Interrupter* progress = nullptr);
+
+// A scan opened for preprocessing within a memory budget (bytes). A scan whose tree (at most every
+// block a leaf) and working tables would exceed the budget is worked on out of core, in chunks
+// planned by planChunks: a .vdb written by ctvdb over the delay-loaded file (vdbFileChunks), any
+// other scan straight from its reader (sourceChunks; not with --quantize). Anything else is
+// loaded whole (loadScan) and worked on as one chunk. `note` says which, for the user.
+// A scan worked on in chunks straight from its reader, never as a whole tree: each window is
+// ingested from the reader (ingestSlices), the last few slabs kept so that overlapping halos are
+// not read twice. Every pass reads the file again. The first pass (leaf statistics) learns the
+// value range and the content hash (complete() turns true). Not with --quantize.
+std::unique_ptr<ScanChunks> sourceChunks(const std::string& path, const LoadOptions& options = {});
+
+struct OpenedScan {
+  std::unique_ptr<ScanChunks> chunks;
+  ChunkPlan plan;
+  std::string note;
+};
+OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, std::int64_t budgetBytes,
+                          io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

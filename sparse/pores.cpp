@@ -121,18 +121,20 @@ double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>&
 template <typename GridT>
 void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, const PoreOptions& options,
              const std::vector<std::vector<PoreVoxel>>& voxelsOfPore, const std::vector<std::uint8_t>& outsideRegion,
-             const std::vector<std::uint8_t>& outsideKind, std::vector<Pore>& pores, std::vector<PartialVolume>& pvs) {
+             const std::vector<std::uint8_t>& outsideKind, const std::vector<std::size_t>& which,
+             std::vector<Pore>& pores, std::vector<PartialVolume>& pvs) {
   const auto& scan = volume.scan();
   const auto& dims = scan.dims;
   const VolumeInfo& info = volume.info();
   const double faceArea[3] = {scan.spacing[1] * scan.spacing[2], scan.spacing[0] * scan.spacing[2],
                               scan.spacing[0] * scan.spacing[1]};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pores.size(), 1), [&](const auto& r) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, which.size(), 1), [&](const auto& r) {
     auto acc = grid.getConstAccessor();
     auto value = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
       return info.toValue(static_cast<double>(acc.getValue(openvdb::Coord(int(x), int(y), int(z)))));
     };
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+    for (std::size_t wi = r.begin(); wi != r.end(); ++wi) {
+      const std::size_t p = which[wi];
       Pore& pore = pores[p];
       const auto& vox = voxelsOfPore[p];
       pore.voxels = static_cast<std::int64_t>(vox.size());
@@ -245,6 +247,13 @@ void measure(const GridT& grid, const Volume& volume, const FeatureSize& fs, con
 
 std::vector<Pore> findPores(const Volume& volume, const FeatureSize& fs, const PoreOptions& options,
                             io::Interrupter* progress) {
+  const auto chunks = memoryChunks(volume);
+  return findPores(*chunks, wholeScanPlan(volume.info()), fs, options, progress);
+}
+
+std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const FeatureSize& fs,
+                            const PoreOptions& options, io::Interrupter* progress) {
+  const Volume& header = chunks.header();
   const auto& regions = fs.regions();
   std::vector<std::int32_t> poreOfRegion(regions.size(), -1);
   std::vector<std::uint8_t> outsideRegion(regions.size(), 0);
@@ -286,8 +295,35 @@ std::vector<Pore> findPores(const Volume& volume, const FeatureSize& fs, const P
   perBlock.clear();
   const auto kind = outsideBlocks(fs, outsideRegion);
   std::vector<PartialVolume> pvs(pores.size());
-  visitGrid(volume, [&](const auto& grid) { measure(grid, volume, fs, options, voxelsOfPore, outsideRegion, kind, pores, pvs); });
-  const auto& sp = volume.scan().spacing;
+  // Each pore is measured from the voxels of its box and a ring of 4 around it (clamped to the
+  // scan): it goes to the chunk holding the box's lowest slice, whose window reaches up to the
+  // highest slice any of its pores needs. So each pore sees exactly the voxels a whole pass does.
+  constexpr std::int64_t kReach = 4;
+  const std::int64_t chunkCount = static_cast<std::int64_t>(plan.chunks.size());
+  std::vector<std::vector<std::size_t>> poresOfChunk(static_cast<std::size_t>(chunkCount));
+  std::vector<std::int64_t> topOfChunk(static_cast<std::size_t>(chunkCount), 0);
+  for (std::size_t p = 0; p < pores.size(); ++p) {
+    std::int64_t zlo = dims[2], zhi = -1;
+    for (const auto& v : voxelsOfPore[p]) {
+      zlo = std::min<std::int64_t>(zlo, v.z);
+      zhi = std::max<std::int64_t>(zhi, v.z);
+    }
+    zlo = std::max<std::int64_t>(0, zlo - kReach);
+    zhi = std::min<std::int64_t>(dims[2] - 1, zhi + kReach);
+    std::int64_t c = 0;
+    while (c + 1 < chunkCount && plan.chunks[c + 1][0] * 8 <= zlo) ++c;
+    poresOfChunk[c].push_back(p);
+    topOfChunk[c] = std::max(topOfChunk[c], zhi + 1);
+  }
+  for (std::int64_t c = 0; c < chunkCount; ++c) {
+    if (poresOfChunk[c].empty()) continue;
+    const Volume window = chunks.window(plan.chunks[c][0] * 8, std::max(plan.chunks[c][1] * 8, topOfChunk[c]));
+    visitGrid(window, [&](const auto& grid) {
+      measure(grid, window, fs, options, voxelsOfPore, outsideRegion, kind, poresOfChunk[c], pores, pvs);
+    });
+    if (progress && progress->wasInterrupted(io::percentOf(c + 1, chunkCount))) throw io::Cancelled();
+  }
+  const auto& sp = header.scan().spacing;
   finishPores(pores, pvs, options.airLevel, sp[0] * sp[1] * sp[2]);
   if (progress) progress->end();
   return pores;

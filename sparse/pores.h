@@ -51,5 +51,10 @@ struct PoreOptions {
 
 std::vector<Pore> findPores(const Volume& volume, const FeatureSize& features, const PoreOptions& options,
                             io::Interrupter* progress = nullptr);
+// The same, bit for bit, reading one chunk window at a time: each pore is measured from the
+// window of the chunk that holds the lowest slice its measurement needs, stretched up to the
+// highest, so it sees exactly the voxels a whole pass reads.
+std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const FeatureSize& features,
+                            const PoreOptions& options, io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

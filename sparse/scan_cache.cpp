@@ -185,4 +185,22 @@ ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Inter
   return a;
 }
 
+ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCache& cache, io::Interrupter* progress) {
+  const Volume& header = chunks.header();
+  ScanAnalysis a;
+  if (!chunks.complete()) {
+    // Straight from a reader: the first pass learns the content hash the cache is keyed by.
+    a.stats = computeLeafStats(chunks, plan, progress);
+    if (auto cached = cache.load(header)) return *cached;
+    a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
+    a.cachePath = cache.store(header, a);
+    return a;
+  }
+  if (auto cached = cache.load(header)) return *cached;
+  a.stats = computeLeafStats(chunks, plan, progress);
+  a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
+  a.cachePath = cache.store(header, a);
+  return a;
+}
+
 }  // namespace ctvdb::sparse

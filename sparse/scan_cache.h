@@ -38,6 +38,9 @@ class ScanCache {
 
 // Loads the analysis from the cache, or computes it (leaf statistics, then histograms) and stores it.
 ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Interrupter* progress = nullptr);
+// The same over chunks (one window at a time); keyed and stored like the whole-scan analysis.
+ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCache& cache,
+                         io::Interrupter* progress = nullptr);
 
 // The binary format, exposed for tests: serialize and parse with the key of `volume`.
 std::string serializeAnalysis(const Volume& volume, const ScanAnalysis& analysis);

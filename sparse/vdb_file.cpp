@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "sparse/float_grid_copy.h"
+#include "sparse/vdb_metadata.h"
 #include "sparse/vdb_write.h"
 #include "sparse/volume_grid.h"
 
@@ -43,7 +44,39 @@ T metaOr(const openvdb::GridBase& g, const char* key, T fallback) {
 
 }  // namespace
 
-void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat) {
+bool readVolumeInfo(const openvdb::GridBase& grid, const std::string& path, VolumeInfo* out) {
+  VolumeInfo& info = *out;
+  info.sourcePath = path;
+  info.sourceFormat = "OpenVDB";
+  const openvdb::Vec3d voxel = grid.voxelSize();
+  info.scan.spacing = {voxel[0], voxel[1], voxel[2]};
+  const openvdb::Vec3d origin = grid.indexToWorld(openvdb::Vec3d(0, 0, 0));
+  info.scan.origin = {origin[0], origin[1], origin[2]};
+  info.scan.units = metaOr<std::string>(grid, "units", "mm");
+  if (grid.isType<UInt8Grid>()) info.storage = StorageType::UInt8;
+  else if (grid.isType<UInt16Grid>()) info.storage = StorageType::UInt16;
+  else if (grid.isType<openvdb::FloatGrid>()) info.storage = StorageType::Float;
+  else throw io::InputError(path, "unsupported grid type " + grid.type() + " for \"" + grid.getName() + "\"");
+
+  const openvdb::Vec3i dims = metaOr<openvdb::Vec3i>(grid, "ctvdb_dims", openvdb::Vec3i(0, 0, 0));
+  if (dims[0] <= 0) return false;
+  info.scan.dims = {dims[0], dims[1], dims[2]};
+  info.offset = metaOr<double>(grid, "ctvdb_offset", 0.0);
+  info.scale = metaOr<double>(grid, "ctvdb_scale", 1.0);
+  const double qerr = metaOr<double>(grid, "ctvdb_quantization_error", std::nan(""));
+  if (!std::isnan(qerr) && info.storage != StorageType::Float) info.quantizationError = qerr;
+  info.minValue = metaOr<double>(grid, "ctvdb_min", 0.0);
+  info.maxValue = metaOr<double>(grid, "ctvdb_max", 0.0);
+  const auto type = io::parseVoxelType(metaOr<std::string>(grid, "ctvdb_source_type", "float32"));
+  info.scan.type = type ? *type : io::VoxelType::Float32;
+  const double air = metaOr<double>(grid, "ctvdb_lossy_air_below", std::nan(""));
+  if (!std::isnan(air)) info.airBelow = air;
+  info.contentHash = std::stoull(metaOr<std::string>(grid, "ctvdb_content_hash", "0"));
+  io::validateScanInfo(path, info.scan);
+  return true;
+}
+
+void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat, io::Interrupter* progress) {
   initializeGrids();
   openvdb::GridBase::Ptr grid;
   if (asFloat) {
@@ -53,7 +86,7 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat)
   }
   grid->setName("density");
   addMetadata(*grid, volume.info(), asFloat);
-  writeGridsAtomically(path, openvdb::GridCPtrVec{grid});
+  writeGridsAtomically(path, openvdb::GridCPtrVec{grid}, progress);
 }
 
 Volume readVolumeVdb(const std::string& path) {
@@ -61,17 +94,20 @@ Volume readVolumeVdb(const std::string& path) {
   openvdb::GridBase::Ptr grid;
   try {
     openvdb::io::File file(path);
-    file.open(false);
-    openvdb::GridPtrVecPtr grids = file.getGrids();
-    file.close();
-    for (const auto& g : *grids)
-      if (g->getName() == "density") grid = g;
-    if (!grid)
+    // Delayed loading: the file is memory-mapped and a leaf's voxels are read when first touched.
+    file.open(true);
+    if (file.hasGrid("density")) {
+      grid = file.readGrid("density");
+      file.close();
+    } else {
+      openvdb::GridPtrVecPtr grids = file.getGrids();
+      file.close();
       for (const auto& g : *grids)
         if (g->isType<openvdb::FloatGrid>()) {
           grid = g;
           break;
         }
+    }
     if (!grid) throw io::InputError(path, "no grid named \"density\" and no FloatGrid in the file");
   } catch (const io::InputError&) {
     throw;
@@ -81,33 +117,7 @@ Volume readVolumeVdb(const std::string& path) {
 
   auto impl = std::make_shared<Volume::Impl>();
   VolumeInfo& info = impl->info;
-  info.sourcePath = path;
-  info.sourceFormat = "OpenVDB";
-  const openvdb::Vec3d voxel = grid->voxelSize();
-  info.scan.spacing = {voxel[0], voxel[1], voxel[2]};
-  const openvdb::Vec3d origin = grid->indexToWorld(openvdb::Vec3d(0, 0, 0));
-  info.scan.origin = {origin[0], origin[1], origin[2]};
-  info.scan.units = metaOr<std::string>(*grid, "units", "mm");
-  if (grid->isType<UInt8Grid>()) info.storage = StorageType::UInt8;
-  else if (grid->isType<UInt16Grid>()) info.storage = StorageType::UInt16;
-  else if (grid->isType<openvdb::FloatGrid>()) info.storage = StorageType::Float;
-  else throw io::InputError(path, "unsupported grid type " + grid->type() + " for \"" + grid->getName() + "\"");
-
-  const openvdb::Vec3i dims = metaOr<openvdb::Vec3i>(*grid, "ctvdb_dims", openvdb::Vec3i(0, 0, 0));
-  if (dims[0] > 0) {
-    info.scan.dims = {dims[0], dims[1], dims[2]};
-    info.offset = metaOr<double>(*grid, "ctvdb_offset", 0.0);
-    info.scale = metaOr<double>(*grid, "ctvdb_scale", 1.0);
-    const double qerr = metaOr<double>(*grid, "ctvdb_quantization_error", std::nan(""));
-    if (!std::isnan(qerr) && info.storage != StorageType::Float) info.quantizationError = qerr;
-    info.minValue = metaOr<double>(*grid, "ctvdb_min", 0.0);
-    info.maxValue = metaOr<double>(*grid, "ctvdb_max", 0.0);
-    const auto type = io::parseVoxelType(metaOr<std::string>(*grid, "ctvdb_source_type", "float32"));
-    info.scan.type = type ? *type : io::VoxelType::Float32;
-    if (info.storage == StorageType::Float) info.scan.type = type ? *type : io::VoxelType::Float32;
-    const double air = metaOr<double>(*grid, "ctvdb_lossy_air_below", std::nan(""));
-    if (!std::isnan(air)) info.airBelow = air;
-    info.contentHash = std::stoull(metaOr<std::string>(*grid, "ctvdb_content_hash", "0"));
+  if (readVolumeInfo(*grid, path, &info)) {
     impl->grid = grid;
   } else {
     // A foreign FloatGrid: the scan is its active bounding box, moved to start at index 0.

@@ -5,8 +5,14 @@
 
 #include <string>
 
+#include "io/progress.h"
+
 namespace ctvdb::sparse {
 
-void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids);
+// progress: the bytes written so far against the grids' memory (an estimate, so it stops at
+// 99 % until the end). OpenVDB's writer cannot be stopped midway: a cancel is noticed while it
+// writes and takes effect when it returns, leaving no file (io::Cancelled).
+void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids,
+                          io::Interrupter* progress = nullptr);
 
 }  // namespace ctvdb::sparse

@@ -1,0 +1,67 @@
+// Out-of-core preprocessing: a scan worked on in chunks, z slabs of whole 8^3 blocks (block
+// layers), each read with a halo of neighbouring layers, so that the tree never has to be in
+// memory at once. A ScanChunks hands out a Volume that holds (at least) the slices a chunk needs:
+//   - memoryChunks: the scan is in memory; every window is the whole Volume (no copy);
+//   - vdbFileChunks: a .vdb written by ctvdb, opened with OpenVDB's delayed loading: each window
+//     is the grid read clipped to the window's slices, whose leaf buffers are read from the
+//     memory-mapped file only when an algorithm touches them, and freed with the window.
+// Algorithms that take a ScanChunks and a ChunkPlan (leaf statistics, histograms, feature size,
+// pores) give the same result, bit for bit, as one whole pass: each block is computed from its
+// own voxels and a halo wide enough for its stencil, and results merge in block order.
+// No OpenVDB in this header.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/progress.h"
+#include "sparse/volume.h"
+
+namespace ctvdb::sparse {
+
+struct ChunkPlan {
+  std::vector<std::array<std::int64_t, 2>> chunks;  // block layers [bz0, bz1) each chunk owns, in z order
+  std::int64_t blockLayers = 0;                     // layers a chunk owns (the last may own fewer)
+  std::int64_t windowBytes = 0;                     // the estimated memory of one window, halo included
+  bool fits = true;                                 // false: even one layer and its halo exceed the budget
+  bool whole() const { return chunks.size() <= 1; }
+};
+
+// The memory of one 8^3 block of a window (its leaf, its node and the per-block tables), and
+// the memory the chunked algorithms keep for every block of the scan (statistics, labels).
+std::int64_t windowBytesPerBlock(const VolumeInfo& info);
+std::int64_t scanBytesPerBlock();
+
+// Chunks as thick as the budget allows, given `haloLayers` layers of halo on each side.
+ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers = 1);
+// One chunk over the whole scan.
+ChunkPlan wholeScanPlan(const VolumeInfo& info);
+// Chunks of exactly `layers` block layers (tests).
+ChunkPlan fixedChunkPlan(const VolumeInfo& info, std::int64_t layers);
+
+class ScanChunks {
+ public:
+  virtual ~ScanChunks() = default;
+  // The scan's info, as a Volume whose grid holds no voxels (the cache key, derived settings,
+  // the transform for exports). For memoryChunks it is the Volume itself.
+  virtual const Volume& header() const = 0;
+  // A Volume holding every voxel of slices [z0, z1) (clamped to the scan), maybe more.
+  virtual Volume window(std::int64_t z0, std::int64_t z1) = 0;
+  virtual bool inMemory() const = 0;
+  // False while the header's value range and content hash are not known yet: a scan read
+  // straight from its reader learns them in its first pass over every slab (leaf statistics).
+  virtual bool complete() const { return true; }
+};
+
+std::unique_ptr<ScanChunks> memoryChunks(const Volume& volume);
+// Throws io::InputError when the file is not readable or not one of ctvdb's own .vdb files
+// (a foreign FloatGrid has no recorded dims; load it whole with loadScan instead).
+std::unique_ptr<ScanChunks> vdbFileChunks(const std::string& path);
+
+// The window of chunk c with `haloLayers` block layers of halo on each side, in slices.
+std::array<std::int64_t, 2> chunkWindow(const VolumeInfo& info, const std::array<std::int64_t, 2>& chunk,
+                                        std::int64_t haloLayers);
+
+}  // namespace ctvdb::sparse

@@ -1,0 +1,108 @@
+// Chunks straight from a scan's reader (sparse/load_scan.h: sourceChunks).
+#include <algorithm>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <vector>
+
+#include "io/input_error.h"
+#include "io/open_scan.h"
+#include "sparse/ingest.h"
+#include "sparse/load_scan.h"
+#include "sparse/volume_grid.h"
+
+namespace ctvdb::sparse {
+namespace {
+
+// Keeps the last few 8-slice slabs read, so that a window whose halo overlaps the previous
+// window does not read (or, for a compressed stream, inflate from the start) those slabs again.
+class SlabCacheSource : public io::SliceSource {
+ public:
+  SlabCacheSource(io::SliceSourcePtr source, std::size_t keep) : source_(std::move(source)), keep_(keep) {}
+  const io::ScanInfo& info() const override { return source_->info(); }
+  const std::string& path() const override { return source_->path(); }
+  void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
+    const std::size_t bytes = static_cast<std::size_t>(count * info().sliceBytes());
+    for (const auto& s : slabs_)
+      if (s.z0 == z0 && s.count == count) {
+        std::memcpy(dst, s.data.data(), bytes);
+        return;
+      }
+    source_->readSlices(z0, count, dst);
+    if (keep_ == 0) return;
+    if (slabs_.size() == keep_) slabs_.pop_front();
+    const auto* p = static_cast<const unsigned char*>(dst);
+    slabs_.push_back({z0, count, std::vector<unsigned char>(p, p + bytes)});
+  }
+
+ private:
+  struct Slab {
+    std::int64_t z0, count;
+    std::vector<unsigned char> data;
+  };
+  io::SliceSourcePtr source_;
+  std::size_t keep_;
+  std::deque<Slab> slabs_;
+};
+
+class SourceChunks : public ScanChunks {
+ public:
+  SourceChunks(const std::string& path, const LoadOptions& options)
+      : options_(options.ingest), source_(io::openScan(path, options.raw), 4), hash_(source_.info(), options_) {
+    if (options_.quantize && source_.info().type == io::VoxelType::Float32)
+      throw io::InputError(path, "--quantize needs the whole scan's range: it cannot be read in chunks");
+    header_ = ingestSlices(source_, options_, 0, 0);  // no voxels: the types, the transform
+    VolumeInfo& info = header_.impl().info;
+    info.sourcePath = path;
+    const io::ScanFormat format = io::detectScanFormat(path);
+    info.sourceFormat = io::toString(format == io::ScanFormat::Unknown ? io::ScanFormat::Raw : format);
+    info.minValue = std::numeric_limits<double>::infinity();
+    info.maxValue = -std::numeric_limits<double>::infinity();
+    layers_ = (info.scan.dims[2] + 7) / 8;
+  }
+  const Volume& header() const override { return header_; }
+  bool inMemory() const override { return false; }
+  bool complete() const override { return hashed_ == layers_; }
+
+  Volume window(std::int64_t z0, std::int64_t z1) override {
+    const auto& dims = header_.scan().dims;
+    z0 = std::clamp<std::int64_t>(z0, 0, dims[2]);
+    z1 = std::clamp<std::int64_t>(z1, z0, dims[2]);
+    const bool learning = !complete();
+    Volume w = ingestSlices(source_, options_, z0, z1, [&](std::int64_t bz, const void* data, std::size_t bytes) {
+      if (bz == hashed_ && hashed_ < layers_) {  // every slab once, in z order
+        hash_.update(data, bytes);
+        ++hashed_;
+      }
+    });
+    VolumeInfo& header = header_.impl().info;
+    if (learning) {
+      header.minValue = std::min(header.minValue, w.info().minValue);
+      header.maxValue = std::max(header.maxValue, w.info().maxValue);
+      if (complete()) header.contentHash = hash_.digest();
+    }
+    // The window carries the scan's info (its range, once known), not its own slices'.
+    const VolumeInfo own = w.info();
+    w.impl().info = header;
+    if (!complete()) {
+      w.impl().info.minValue = own.minValue;
+      w.impl().info.maxValue = own.maxValue;
+    }
+    return w;
+  }
+
+ private:
+  IngestOptions options_;
+  SlabCacheSource source_;
+  ContentHash hash_;
+  Volume header_;
+  std::int64_t layers_ = 0, hashed_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanChunks> sourceChunks(const std::string& path, const LoadOptions& options) {
+  return std::make_unique<SourceChunks>(path, options);
+}
+
+}  // namespace ctvdb::sparse

@@ -1,0 +1,248 @@
+// Out-of-core preprocessing (sparse/scan_chunks.h): leaf statistics, histograms, feature size
+// and pores computed chunk by chunk, over a .vdb read with delayed loading and over the tree in
+// memory, equal one whole pass, bit for bit; the chunk planner keeps windows within the budget.
+#include "sparse/scan_chunks.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/phantom.h"
+#include "sparse/feature_size.h"
+#include "sparse/histogram.h"
+#include "sparse/histogram_csv.h"
+#include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/lh.h"
+#include "sparse/load_scan.h"
+#include "sparse/pore_defaults.h"
+#include "sparse/pore_export.h"
+#include "sparse/pores.h"
+#include "sparse/scan_cache.h"
+#include "sparse/vdb_file.h"
+#include "tests/test_support.h"
+
+using namespace ctvdb;
+
+namespace {
+
+// A phantom whose dims are not multiples of 8, so the last block layer, row and column are
+// partial, with pores near chunk faces at every chunk thickness tried.
+sparse::Volume phantomVolume() {
+  io::PhantomOptions o;
+  o.dims = {90, 84, 100};
+  o.seed = 7;
+  o.poreCount = 40;
+  io::PhantomSource source(o);
+  return sparse::ingest(source);
+}
+
+struct Results {
+  sparse::LeafStats stats;
+  sparse::Histograms histograms;
+  sparse::FeatureSize features;
+  std::vector<sparse::Pore> pores;
+  std::string poresCsv;
+};
+
+Results run(sparse::ScanChunks& chunks, const sparse::ChunkPlan& plan, const std::string& csvPath) {
+  Results r;
+  r.stats = sparse::computeLeafStats(chunks, plan);
+  r.histograms = sparse::computeHistograms(chunks, plan, r.stats.gradientMax);
+  const sparse::PoreSettings s = sparse::derivePoreSettings(r.histograms, chunks.header().scan().voxelCount());
+  r.features = sparse::computeFeatureSize(chunks, plan, r.stats, s.features);
+  r.pores = sparse::findPores(chunks, plan, r.features, s.pores);
+  sparse::writePoresCsv(chunks.header(), r.pores, csvPath);
+  r.poresCsv = test::readText(csvPath);
+  return r;
+}
+
+void expectSame(const Results& whole, const Results& chunked) {
+  EXPECT_TRUE(whole.stats == chunked.stats);
+  EXPECT_TRUE(whole.histograms == chunked.histograms);
+  EXPECT_EQ(sparse::histogram2dCsv(whole.histograms.densityGradient),
+            sparse::histogram2dCsv(chunked.histograms.densityGradient));
+  ASSERT_EQ(whole.features.regions().size(), chunked.features.regions().size());
+  for (std::size_t i = 0; i < whole.features.regions().size(); ++i) {
+    EXPECT_EQ(whole.features.regions()[i].size, chunked.features.regions()[i].size) << "region " << i;
+    EXPECT_EQ(whole.features.regions()[i].touchesBorder, chunked.features.regions()[i].touchesBorder);
+  }
+  EXPECT_EQ(whole.features.nodeRegion_, chunked.features.nodeRegion_);
+  EXPECT_TRUE(whole.features.histogram() == chunked.features.histogram());
+  EXPECT_EQ(whole.pores.size(), chunked.pores.size());
+  EXPECT_EQ(whole.poresCsv, chunked.poresCsv);
+}
+
+}  // namespace
+
+TEST(Chunked, VdbFileChunksEqualOneWholePass) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(volume, vdb, false);
+
+  auto memory = sparse::memoryChunks(volume);
+  const Results whole = run(*memory, sparse::wholeScanPlan(volume.info()), dir.file("whole.csv"));
+  ASSERT_GT(whole.pores.size(), 5u);  // the comparison covers real pores
+
+  auto file = sparse::vdbFileChunks(vdb);
+  EXPECT_FALSE(file->inMemory());
+  EXPECT_EQ(file->header().scan().dims, volume.scan().dims);
+  EXPECT_EQ(file->header().info().contentHash, volume.info().contentHash);
+  // A window holds only its slices (whole leaves): out of core, not the whole tree.
+  const sparse::Volume window = file->window(16, 24);
+  EXPECT_GT(window.leafCount(), 0);
+  EXPECT_LT(window.leafCount() * 4, volume.leafCount());
+  for (std::int64_t layers : {1, 3, 5}) {
+    SCOPED_TRACE(layers);
+    const sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), layers);
+    EXPECT_EQ(plan.chunks.size(), static_cast<std::size_t>((13 + layers - 1) / layers));
+    expectSame(whole, run(*file, plan, dir.file("chunked.csv")));
+  }
+}
+
+TEST(Chunked, MemoryChunksEqualOneWholePass) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  auto memory = sparse::memoryChunks(volume);
+  const Results whole = run(*memory, sparse::wholeScanPlan(volume.info()), dir.file("whole.csv"));
+  expectSame(whole, run(*memory, sparse::fixedChunkPlan(volume.info(), 2), dir.file("chunked.csv")));
+  // The Volume overloads are the one-chunk case.
+  EXPECT_TRUE(sparse::computeLeafStats(volume) == whole.stats);
+}
+
+TEST(Chunked, AnalyzeScanFromVdbChunksMatchesAndIsCached) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(volume, vdb, false);
+  const sparse::ScanAnalysis whole = sparse::analyzeScan(volume, sparse::ScanCache(false));
+  auto file = sparse::vdbFileChunks(vdb);
+  const sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), 2);
+  const sparse::ScanAnalysis first = sparse::analyzeScan(*file, plan, sparse::ScanCache(true));
+  EXPECT_FALSE(first.fromCache);
+  EXPECT_TRUE(first.stats == whole.stats);
+  EXPECT_TRUE(first.histograms == whole.histograms);
+  EXPECT_EQ(first.cachePath, vdb + ".ctvdb-cache");
+  const sparse::ScanAnalysis second = sparse::analyzeScan(*file, plan, sparse::ScanCache(true));
+  EXPECT_TRUE(second.fromCache);
+  EXPECT_TRUE(second.histograms == whole.histograms);
+}
+
+TEST(Chunked, PlanKeepsWindowsWithinTheBudget) {
+  sparse::VolumeInfo info;
+  info.scan.dims = {2048, 2048, 1000};
+  info.scan.type = io::VoxelType::UInt16;
+  info.storage = sparse::StorageType::UInt16;
+  const std::int64_t perLayer = 256 * 256;
+  const std::int64_t fixed = 125 * perLayer * sparse::scanBytesPerBlock() + 6 * perLayer * 1024;
+  for (std::int64_t mb : {3600, 5000, 8000}) {
+    const std::int64_t budget = mb << 20;
+    const sparse::ChunkPlan plan = sparse::planChunks(info, budget, 1);
+    SCOPED_TRACE(mb);
+    EXPECT_TRUE(plan.fits);
+    EXPECT_GT(plan.chunks.size(), 1u);
+    EXPECT_LE(fixed + plan.windowBytes, budget);
+    // Thicker chunks would not fit.
+    EXPECT_GT(fixed + (plan.blockLayers + 3) * perLayer * sparse::windowBytesPerBlock(info), budget);
+    // The chunks cover every layer once, in order.
+    std::int64_t next = 0;
+    for (const auto& c : plan.chunks) {
+      EXPECT_EQ(c[0], next);
+      EXPECT_GT(c[1], c[0]);
+      next = c[1];
+    }
+    EXPECT_EQ(next, 125);
+  }
+  EXPECT_TRUE(sparse::planChunks(info, std::int64_t{64} << 30, 1).whole());
+  const sparse::ChunkPlan tiny = sparse::planChunks(info, std::int64_t{3200} << 20, 1);
+  EXPECT_FALSE(tiny.fits);
+  EXPECT_EQ(tiny.blockLayers, 1);
+}
+
+TEST(Chunked, OpenScanWithinGoesOutOfCoreOnlyForBigVdbFiles) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(volume, vdb, false);
+  const sparse::OpenedScan big = sparse::openScanWithin(vdb, {}, std::int64_t{64} << 30);
+  EXPECT_TRUE(big.chunks->inMemory());
+  EXPECT_TRUE(big.plan.whole());
+  EXPECT_TRUE(big.note.empty());
+  const std::int64_t small = 3 * 12 * 11 * sparse::windowBytesPerBlock(volume.info()) +
+                             13 * 12 * 11 * sparse::scanBytesPerBlock() + 6 * 12 * 11 * 1024;
+  const sparse::OpenedScan tight = sparse::openScanWithin(vdb, {}, small);
+  EXPECT_FALSE(tight.chunks->inMemory());
+  EXPECT_EQ(tight.plan.blockLayers, 1);
+  EXPECT_NE(tight.note.find("out of core"), std::string::npos);
+}
+
+TEST(Chunked, LhOverVdbChunksEqualsOneWholePass) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(volume, vdb, false);
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(volume, sparse::ScanCache(false));
+  sparse::LhOptions o;
+  o.maxSteps = 12;  // reach 6 + 2 voxels: one layer of halo
+  EXPECT_EQ(sparse::lhHaloLayers(o), 1);
+  EXPECT_EQ(sparse::lhHaloLayers(sparse::LhOptions{}), 2);
+  const sparse::LhVolume whole = sparse::computeLh(volume, o, nullptr, &analysis.histograms);
+  ASSERT_GT(whole.tracedVoxels(), 1000);
+
+  auto file = sparse::vdbFileChunks(vdb);
+  const sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), 2);
+  std::int64_t checked = 0, mismatches = 0, lastZ = 0;
+  const auto& dims = volume.scan().dims;
+  const sparse::LhVolume chunked =
+      sparse::computeLh(*file, plan, o, analysis.histograms, nullptr,
+                        [&](const sparse::LhVolume& part, std::int64_t z0, std::int64_t z1) {
+                          EXPECT_EQ(z0, lastZ);
+                          lastZ = z1;
+                          for (std::int64_t z = z0; z < z1; ++z)
+                            for (std::int64_t y = 0; y < dims[1]; y += 3)
+                              for (std::int64_t x = 0; x < dims[0]; ++x) {
+                                ++checked;
+                                if (part.first(x, y, z) != whole.first(x, y, z) ||
+                                    part.second(x, y, z) != whole.second(x, y, z))
+                                  ++mismatches;
+                              }
+                        });
+  EXPECT_EQ(lastZ, dims[2]);
+  EXPECT_GT(checked, 200000);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(chunked.histogram(), whole.histogram());
+  EXPECT_EQ(chunked.tracedVoxels(), whole.tracedVoxels());
+  EXPECT_EQ(chunked.limitedTraces(), whole.limitedTraces());
+  EXPECT_EQ(chunked.threshold(), whole.threshold());
+}
+
+TEST(Chunked, SourceChunksStreamedFromTheReaderEqualOneWholePass) {
+  test::TempDir dir;
+  io::PhantomOptions o;
+  o.dims = {90, 84, 100};
+  o.seed = 7;
+  o.poreCount = 40;
+  const std::string mhd = dir.file("p.mhd");
+  io::writePhantom(mhd, o);
+  const sparse::Volume volume = sparse::loadScan(mhd);
+  auto memory = sparse::memoryChunks(volume);
+  const Results whole = run(*memory, sparse::wholeScanPlan(volume.info()), dir.file("whole.csv"));
+
+  auto source = sparse::sourceChunks(mhd);
+  EXPECT_FALSE(source->inMemory());
+  EXPECT_FALSE(source->complete());  // range and hash come with the first pass
+  const sparse::ChunkPlan plan = sparse::fixedChunkPlan(source->header().info(), 3);
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(*source, plan, sparse::ScanCache(false));
+  EXPECT_TRUE(source->complete());
+  EXPECT_EQ(source->header().info().contentHash, volume.info().contentHash);
+  EXPECT_EQ(source->header().info().minValue, volume.info().minValue);
+  EXPECT_EQ(source->header().info().maxValue, volume.info().maxValue);
+  EXPECT_TRUE(analysis.stats == whole.stats);
+  EXPECT_TRUE(analysis.histograms == whole.histograms);
+  expectSame(whole, run(*source, plan, dir.file("chunked.csv")));
+  // A window holds only its slices.
+  EXPECT_LT(source->window(40, 48).leafCount() * 4, volume.leafCount());
+}
