@@ -84,7 +84,7 @@ void addMetadata(openvdb::GridBase& grid, const Volume& volume, const PoreSettin
 }  // namespace
 
 void writePoresVdb(const Volume& volume, const FeatureSize& fs, const std::vector<Pore>& pores,
-                   const PoreSettings& settings, const std::string& path) {
+                   const PoreSettings& settings, const std::string& path, io::Interrupter* progress) {
   initializeGrids();
   std::vector<float> idOfRegion(fs.regions().size(), 0.0f);
   for (const auto& p : pores) idOfRegion[p.region] = static_cast<float>(p.id);
@@ -108,7 +108,7 @@ void writePoresVdb(const Volume& volume, const FeatureSize& fs, const std::vecto
                                static_cast<openvdb::GridBase*>(mask.get())})
     addMetadata(*g, volume, settings, pores.size());
 
-  writeGridsAtomically(path, openvdb::GridCPtrVec{poreId, featureSize, mask});
+  writeGridsAtomically(path, openvdb::GridCPtrVec{poreId, featureSize, mask}, progress);
 }
 
 std::string poresCsvHeader() {

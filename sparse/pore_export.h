@@ -15,7 +15,7 @@
 namespace ctvdb::sparse {
 
 void writePoresVdb(const Volume& volume, const FeatureSize& features, const std::vector<Pore>& pores,
-                   const PoreSettings& settings, const std::string& path);
+                   const PoreSettings& settings, const std::string& path, io::Interrupter* progress = nullptr);
 
 // The CSV's header row names the columns; README.md explains them.
 std::string poresCsvHeader();
