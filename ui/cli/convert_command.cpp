@@ -18,7 +18,8 @@ void addConvertCommand(CLI::App& app) {
   cmd->add_flag("--float", *asFloat, "A standard FloatGrid named \"density\" that any OpenVDB reader opens");
   cmd->callback([args, out, asFloat] {
     const sparse::Volume v = loadVolume(*args);
-    sparse::writeVolumeVdb(v, *out, *asFloat);
+    io::ProgressBar progress(progressEnabled());
+    sparse::writeVolumeVdb(v, *out, *asFloat, &progress);
     std::fprintf(stderr, "wrote %s (%s grid \"density\")\n", out->c_str(),
                  *asFloat ? "FloatGrid" : sparse::toString(v.info().storage));
   });

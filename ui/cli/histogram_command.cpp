@@ -33,13 +33,14 @@ void addHistogramCommand(CLI::App& app) {
   auto image = std::make_shared<sparse::HistogramImageOptions>();
   auto* cmd = app.add_subcommand("histogram", "Write the 1D density and 2D density x gradient-magnitude histograms");
   addScanOptions(*cmd, *args);
+  addMemoryBudgetOption(*cmd, *args);
   cmd->add_option("--out", *prefix, "Output prefix: PREFIX_1d.csv, PREFIX_2d.csv, PREFIX_2d.png")->required();
   cmd->add_flag("--colour,--color", image->colour, "Colour-code the PNG (purple = few ... red = many) on white");
   cmd->add_option("--cap", image->cap, "Cap counts in the PNG at this (default: the 99th percentile of non-empty bins)");
   cmd->callback([args, prefix, image] {
-    const sparse::Volume v = loadVolume(*args);
+    sparse::OpenedScan scan = openScanWithin(*args);
     io::ProgressBar progress(progressEnabled());
-    const sparse::ScanAnalysis a = sparse::analyzeScan(v, scanCache(*args), &progress);
+    const sparse::ScanAnalysis a = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(*args), &progress);
     const auto& h = a.histograms;
     io::writeFileAtomically(*prefix + "_1d.csv", csv1d(h));
     io::writeFileAtomically(*prefix + "_2d.csv", sparse::histogram2dCsv(h.densityGradient));

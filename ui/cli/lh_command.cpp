@@ -32,6 +32,7 @@ void addLhCommand(CLI::App& app) {
   auto lh = std::make_shared<LhArgs>();
   auto* cmd = app.add_subcommand("lh", "Mirrored LH values (PREFIX.vdb) and the LH histogram (PREFIX_hist.csv, .png)");
   addScanOptions(*cmd, *args);
+  addMemoryBudgetOption(*cmd, *args);
   cmd->add_option("--out", lh->prefix, "Output prefix: PREFIX.vdb, PREFIX_hist.csv, PREFIX_hist.png")->required();
   cmd->add_option("--threshold", lh->threshold,
                   "Homogeneity threshold, gradient magnitude in world units (default: max(3 x median, max/64))")
@@ -41,27 +42,50 @@ void addLhCommand(CLI::App& app) {
   cmd->add_flag("--colour,--color", lh->image.colour, "Colour-code the PNG (purple = few ... red = many) on white");
   cmd->add_option("--cap", lh->image.cap, "Cap counts in the PNG at this (default: the 99th percentile of non-empty bins)");
   cmd->callback([args, lh] {
-    const sparse::Volume v = loadVolume(*args);
+    sparse::OpenedScan scan = openScanWithin(*args);
+    const sparse::Volume& v = scan.chunks->header();
     io::ProgressBar progress(progressEnabled());
     sparse::LhOptions o;
     o.stepSize = lh->step;
     o.maxSteps = lh->maxSteps;
-    std::optional<sparse::ScanAnalysis> analysis;
     if (lh->threshold) o.homogeneityThreshold = *lh->threshold;
-    else analysis = sparse::analyzeScan(v, scanCache(*args), &progress);
-    const auto t0 = std::chrono::steady_clock::now();
-    const sparse::LhVolume out = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    sparse::writeLhVdb(out, v, lh->prefix + ".vdb");
+    std::string written = lh->prefix + ".vdb";
+    double seconds = 0;
+    std::optional<sparse::LhVolume> result;
+    if (scan.plan.whole()) {
+      std::optional<sparse::ScanAnalysis> analysis;
+      if (!lh->threshold) analysis = sparse::analyzeScan(v, scanCache(*args), &progress);
+      const auto t0 = std::chrono::steady_clock::now();
+      result = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      sparse::writeLhVdb(*result, v, written, &progress);
+    } else {
+      // Out of core: the histogram over all chunks, the LH values one .vdb per chunk, written
+      // while the chunk is in memory (PREFIX_zFIRST-LAST.vdb, slices inclusive).
+      const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(*args), &progress);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::size_t files = 0;
+      result = sparse::computeLh(*scan.chunks, scan.plan, o, analysis.histograms, &progress,
+                                 [&](const sparse::LhVolume& part, std::int64_t z0, std::int64_t z1) {
+                                   char name[64];
+                                   std::snprintf(name, sizeof(name), "_z%05lld-%05lld.vdb", static_cast<long long>(z0),
+                                                 static_cast<long long>(z1 - 1));
+                                   sparse::writeLhVdb(part, v, lh->prefix + name);
+                                   ++files;
+                                 });
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      written = std::to_string(files) + " files " + lh->prefix + "_z*.vdb";
+    }
+    const sparse::LhVolume& out = *result;
     io::writeFileAtomically(lh->prefix + "_hist.csv", sparse::histogram2dCsv(out.histogram()));
     io::writePng(lh->prefix + "_hist.png", sparse::histogramImage2D(out.histogram(), lh->image));
     std::fprintf(stderr,
                  "threshold %g%s, step %g, max steps %d: %lld traced voxels of %lld, %lld traces at the limit or edge, "
-                 "%.3f s (%.1f M voxels/s)\nwrote %s.vdb, %s_hist.csv, %s_hist.png\n",
+                 "%.3f s (%.1f M voxels/s)\nwrote %s, %s_hist.csv, %s_hist.png\n",
                  out.threshold(), lh->threshold ? "" : " (derived)", out.stepSize(), out.maxSteps(),
                  static_cast<long long>(out.tracedVoxels()), static_cast<long long>(v.scan().voxelCount()),
                  static_cast<long long>(out.limitedTraces()), seconds,
-                 static_cast<double>(v.scan().voxelCount()) / seconds / 1e6, lh->prefix.c_str(), lh->prefix.c_str(),
+                 static_cast<double>(v.scan().voxelCount()) / seconds / 1e6, written.c_str(), lh->prefix.c_str(),
                  lh->prefix.c_str());
   });
 }

@@ -26,9 +26,10 @@ struct PoreArgs {
 
 void runPores(const PoreArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sparse::Volume volume = loadVolume(a.scan);
+  sparse::OpenedScan scan = openScanWithin(a.scan);
+  const sparse::Volume& volume = scan.chunks->header();
   io::ProgressBar progress(progressEnabled());
-  const sparse::ScanAnalysis analysis = sparse::analyzeScan(volume, scanCache(a.scan), &progress);
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(a.scan), &progress);
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
   if (a.threshold) s.features.thresholds[0] = *a.threshold;
@@ -39,9 +40,9 @@ void runPores(const PoreArgs& a) {
   std::fprintf(stderr, "using: pore threshold %.6g, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
                s.features.thresholds[0], static_cast<long long>(s.features.minSize),
                static_cast<long long>(s.features.maxSize), a.connectivity);
-  const sparse::FeatureSize fs = sparse::computeFeatureSize(volume, analysis.stats, s.features, &progress);
-  const std::vector<sparse::Pore> pores = sparse::findPores(volume, fs, s.pores, &progress);
-  if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, pores, s, a.vdb);
+  const sparse::FeatureSize fs = sparse::computeFeatureSize(*scan.chunks, scan.plan, analysis.stats, s.features, &progress);
+  const std::vector<sparse::Pore> pores = sparse::findPores(*scan.chunks, scan.plan, fs, s.pores, &progress);
+  if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, pores, s, a.vdb, &progress);
   if (!a.csv.empty()) sparse::writePoresCsv(volume, pores, a.csv);
   if (!a.json.empty()) sparse::writePoresJson(volume, pores, s, a.json);
   if (!a.histogram.empty()) {
@@ -61,6 +62,7 @@ void addPoresCommand(CLI::App& app) {
   auto a = std::make_shared<PoreArgs>();
   auto* cmd = app.add_subcommand("pores", "Find pores by feature size, measure them, and export .vdb / CSV / JSON");
   addScanOptions(*cmd, a->scan);
+  addMemoryBudgetOption(*cmd, a->scan);
   cmd->add_option("--vdb", a->vdb, "Write pore_id, feature_size (FloatGrids) and pores (BoolGrid)");
   cmd->add_option("--csv", a->csv, "Write one row per pore (see README for the columns)");
   cmd->add_option("--json", a->json, "Write the pores and the settings used as JSON");

@@ -1,9 +1,11 @@
 #include "ui/cli/scan_options.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <unistd.h>
 
 #include "io/input_error.h"
+#include "sparse/memory_budget.h"
 
 namespace ctvdb::cli {
 
@@ -47,5 +49,21 @@ sparse::Volume loadVolume(const ScanArgs& args) {
 }
 
 sparse::ScanCache scanCache(const ScanArgs& args) { return sparse::ScanCache(!args.noCache); }
+
+void addMemoryBudgetOption(CLI::App& command, ScanArgs& args) {
+  command
+      .add_option("--memory-budget-mb", args.memoryBudgetMb,
+                  "Memory for preprocessing, MiB (default: 3/4 of RAM); a larger ctvdb .vdb is worked on in chunks")
+      ->check(CLI::PositiveNumber);
+}
+
+std::int64_t memoryBudgetBytes(const ScanArgs& args) { return sparse::memoryBudgetBytes(args.memoryBudgetMb); }
+
+sparse::OpenedScan openScanWithin(const ScanArgs& args) {
+  io::ProgressBar progress(progressEnabled());
+  sparse::OpenedScan s = sparse::openScanWithin(args.path, loadOptions(args), memoryBudgetBytes(args), &progress);
+  if (!s.note.empty()) std::fprintf(stderr, "%s\n", s.note.c_str());
+  return s;
+}
 
 }  // namespace ctvdb::cli

@@ -21,12 +21,19 @@ struct ScanArgs {
   std::optional<double> air;
   bool noCache = false;
   bool quantize = false;
+  std::int64_t memoryBudgetMb = 0;  // 0: 3/4 of the machine's RAM
 };
 
 void addScanOptions(CLI::App& command, ScanArgs& args);
 sparse::LoadOptions loadOptions(const ScanArgs& args);
 sparse::Volume loadVolume(const ScanArgs& args);
 sparse::ScanCache scanCache(const ScanArgs& args);
+// --memory-budget-mb on commands that preprocess within a budget.
+void addMemoryBudgetOption(CLI::App& command, ScanArgs& args);
+std::int64_t memoryBudgetBytes(const ScanArgs& args);
+// The scan within the budget: a big ctvdb .vdb out of core, anything else whole. Prints the
+// plan on stderr when it works out of core.
+sparse::OpenedScan openScanWithin(const ScanArgs& args);
 
 // Quiet mode for tests and scripts: no progress bars.
 bool progressEnabled();
