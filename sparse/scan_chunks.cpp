@@ -31,17 +31,18 @@ class MemoryChunks : public ScanChunks {
 
 class VdbFileChunks : public ScanChunks {
  public:
-  explicit VdbFileChunks(const std::string& path) : path_(path), file_(path) {
+  explicit VdbFileChunks(const std::string& path) : path_(path) {
     initializeGrids();
+    openvdb::io::File file(path);
     try {
-      file_.open(true);  // delayed loading over a memory-mapped file
+      file.open(false);
     } catch (const std::exception& e) {
       throw io::InputError(path, std::string("not a readable OpenVDB file: ") + e.what());
     }
-    if (!file_.hasGrid("density")) throw io::InputError(path, "no grid named \"density\": not a ctvdb .vdb file");
+    if (!file.hasGrid("density")) throw io::InputError(path, "no grid named \"density\": not a ctvdb .vdb file");
     openvdb::GridBase::Ptr meta;
     try {
-      meta = file_.readGridMetadata("density");
+      meta = file.readGridMetadata("density");
     } catch (const std::exception& e) {
       throw io::InputError(path, std::string("cannot read the grid \"density\": ") + e.what());
     }
@@ -70,7 +71,12 @@ class VdbFileChunks : public ScanChunks {
                              openvdb::Vec3d(std::max(lo[0], hi[0]), std::max(lo[1], hi[1]), std::max(lo[2], hi[2])));
     openvdb::GridBase::Ptr grid;
     try {
-      grid = file_.readGrid("density", box);
+      // A mapping of the file for this window only: the leaves inside hold it while they are
+      // delay-loaded, and it goes (with its pages) when the window does.
+      openvdb::io::File file(path_);
+      file.open(true);
+      grid = file.readGrid("density", box);
+      file.close();
     } catch (const std::exception& e) {
       throw io::InputError(path_, std::string("cannot read slices ") + std::to_string(z0) + ".." +
                                       std::to_string(z1 - 1) + ": " + e.what());
@@ -83,7 +89,6 @@ class VdbFileChunks : public ScanChunks {
 
  private:
   std::string path_;
-  openvdb::io::File file_;
   Volume header_;
 };
 
