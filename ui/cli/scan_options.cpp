@@ -53,7 +53,7 @@ sparse::ScanCache scanCache(const ScanArgs& args) { return sparse::ScanCache(!ar
 void addMemoryBudgetOption(CLI::App& command, ScanArgs& args) {
   command
       .add_option("--memory-budget-mb", args.memoryBudgetMb,
-                  "Memory for preprocessing, MiB (default: 3/4 of RAM); a larger ctvdb .vdb is worked on in chunks")
+                  "Memory for preprocessing, MiB (default: 3/4 of RAM); a larger scan is worked on in chunks")
       ->check(CLI::PositiveNumber);
 }
 
