@@ -2,8 +2,6 @@
 
 #include <cstdio>
 
-#include <sys/stat.h>
-
 #include "io/input_error.h"
 #include "io/open_scan.h"
 #include "sparse/vdb_file.h"
@@ -59,22 +57,7 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
     from = "streamed from the reader";
   }
   if (chunks) {
-    // A delay-loaded .vdb maps its file: a window's compressed leaves, and the topology section
-    // each clipped read walks, count in resident memory while the window lives. So the budget
-    // left for windows shrinks by the share of the file's bytes per block.
-    std::int64_t budget = budgetBytes;
-    if (format == io::ScanFormat::Vdb) {
-      const VolumeInfo& info = chunks->header().info();
-      const auto& d = info.scan.dims;
-      const std::int64_t blocks = ((d[0] + 7) / 8) * ((d[1] + 7) / 8) * ((d[2] + 7) / 8);
-      struct stat st {};
-      const std::int64_t file = ::stat(path.c_str(), &st) == 0 ? static_cast<std::int64_t>(st.st_size) : 0;
-      const std::int64_t mapped = blocks > 0 ? file / blocks : 0, window = windowBytesPerBlock(info);
-      const std::int64_t fixed = blocks * (scanBytesPerBlock() + 64);
-      if (budget > fixed) budget = fixed + (budget - fixed) * window / (window + mapped);
-      budget -= blocks * 64;
-    }
-    ChunkPlan plan = planChunks(chunks->header().info(), budget, 1);
+    ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, 1);
     if (!plan.whole()) {
       out.note = planNote(from, plan, budgetBytes);
       out.chunks = std::move(chunks);

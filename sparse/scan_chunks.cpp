@@ -71,10 +71,12 @@ class VdbFileChunks : public ScanChunks {
                              openvdb::Vec3d(std::max(lo[0], hi[0]), std::max(lo[1], hi[1]), std::max(lo[2], hi[2])));
     openvdb::GridBase::Ptr grid;
     try {
-      // A mapping of the file for this window only: the leaves inside hold it while they are
-      // delay-loaded, and it goes (with its pages) when the window does.
+      // Read through a plain stream, not a mapping: a clipped read walks the whole file (the
+      // topology, then every leaf's buffer, skipped or read), and through a mapping every page
+      // it passes would count in resident memory, the whole file by the last window. So each
+      // window holds only its own leaves.
       openvdb::io::File file(path_);
-      file.open(true);
+      file.open(false);
       grid = file.readGrid("density", box);
       file.close();
     } catch (const std::exception& e) {

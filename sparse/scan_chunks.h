@@ -2,9 +2,9 @@
 // layers), each read with a halo of neighbouring layers, so that the tree never has to be in
 // memory at once. A ScanChunks hands out a Volume that holds (at least) the slices a chunk needs:
 //   - memoryChunks: the scan is in memory; every window is the whole Volume (no copy);
-//   - vdbFileChunks: a .vdb written by ctvdb, opened with OpenVDB's delayed loading: each window
-//     is the grid read clipped to the window's slices, whose leaf buffers are read from the
-//     memory-mapped file only when an algorithm touches them, and freed with the window.
+//   - vdbFileChunks: a .vdb written by ctvdb: each window is the grid read clipped to its slices
+//     (File::readGrid with a bbox, a plain stream: a mapping would count every page the read
+//     passes), so only the window's leaves are read, and freed with the window.
 // Algorithms that take a ScanChunks and a ChunkPlan (leaf statistics, histograms, feature size,
 // pores) give the same result, bit for bit, as one whole pass: each block is computed from its
 // own voxels and a halo wide enough for its stencil, and results merge in block order.
