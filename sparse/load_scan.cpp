@@ -47,7 +47,7 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
     if (!options.ingest.airBelow && !options.ingest.quantize) {
       try {
         chunks = vdbFileChunks(path);
-        from = "delay-loaded .vdb";
+        from = ".vdb, read clipped to each window";
       } catch (const io::InputError&) {
         chunks.reset();  // a foreign FloatGrid, or not readable: loadScan below says why
       }
