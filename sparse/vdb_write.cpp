@@ -12,6 +12,13 @@
 #include <cstring>
 #include <vector>
 #include <fcntl.h>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -22,7 +29,6 @@
 #include "io/input_error.h"
 
 namespace ctvdb::sparse {
-
 namespace {
 
 // OpenVDB's file header carries a random UUID (36 ASCII characters at byte 21, after the magic,
@@ -157,11 +163,57 @@ class StreamArchive : public openvdb::io::Archive {
   }
 };
 
+std::int64_t fileSize(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<std::int64_t>(st.st_size) : 0;
+}
+
+// Polls the size of the file being written and reports it until stopped.
+class WriteWatcher {
+ public:
+  WriteWatcher(const std::string& path, std::int64_t expected, io::Interrupter* progress)
+      : path_(path), expected_(std::max<std::int64_t>(1, expected)), progress_(progress) {
+    if (progress_) thread_ = std::thread([this] { run(); });
+  }
+  ~WriteWatcher() { stop(); }
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  bool cancelled() const { return cancelled_; }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(200), [this] { return done_; })) {
+      const int percent = static_cast<int>(std::min<std::int64_t>(99, fileSize(path_) * 100 / expected_));
+      if (progress_->wasInterrupted(percent)) cancelled_ = true;
+    }
+  }
+  std::string path_;
+  std::int64_t expected_;
+  io::Interrupter* progress_;
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::atomic<bool> cancelled_{false};
+};
+
 }  // namespace
 
-void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids) {
+void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids, io::Interrupter* progress) {
   io::AtomicFile out(path);
+  std::int64_t expected = 0;
+  for (const auto& g : grids) expected += static_cast<std::int64_t>(g->memUsage());
+  if (progress) progress->start("Writing .vdb");
+  bool cancelled = false;
   {
+    WriteWatcher watcher(out.tempPath(), expected, progress);
     CheckedFileBuf buf(out.tempPath(), path);
     std::ostream os(&buf);
     // A failed write throws from the buffer; with badbit in the mask the stream rethrows it.
@@ -177,7 +229,11 @@ void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& g
     } catch (const std::exception& e) {
       throw io::OutputError(path, std::string("cannot write: ") + e.what());
     }
+    watcher.stop();
+    cancelled = watcher.cancelled();
   }
+  if (cancelled || (progress && progress->wasInterrupted(100))) throw io::Cancelled();  // out removes the temp file
+  if (progress) progress->end();
   makeUuidDeterministic(out.tempPath(), path);
   out.commitWritten();
 }
