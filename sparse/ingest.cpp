@@ -357,12 +357,13 @@ Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::In
     case io::VoxelType::Float32: {
       using NF = IngestOptions::NonFinite;
       const bool wholeScan = bz0 == 0 && bz1 >= (source.info().dims[2] + 7) / 8;
-      if ((options.quantize || options.nonFinite == NF::Clamp) && !wholeScan)
+      const bool headerOnly = bz1 <= bz0;  // no voxels: the grid type and transform only
+      if ((options.quantize || options.nonFinite == NF::Clamp) && !wholeScan && !headerOnly)
         throw io::InputError(source.path(), std::string(options.quantize ? "--quantize" : "--nonfinite clamp") +
                                                 " needs the whole scan's range: it cannot be read in chunks");
       std::array<double, 3> repair{0.0, 0.0, 0.0};  // NaN, +Inf, -Inf
       std::array<double, 2> range{0.0, 0.0};
-      if (options.quantize || options.nonFinite == NF::Clamp) {
+      if ((options.quantize || options.nonFinite == NF::Clamp) && !headerOnly) {
         range = floatRange(source, progress, options.nonFinite == NF::Refuse);
         if (options.nonFinite == NF::Clamp) repair = {range[0], range[1], range[0]};
         else if (options.nonFinite == NF::Zero && (range[0] > 0.0 || range[1] < 0.0)) range = {std::min(range[0], 0.0), std::max(range[1], 0.0)};  // zeros
