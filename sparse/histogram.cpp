@@ -94,16 +94,12 @@ Histograms computeHistograms(ScanChunks& chunks, const ChunkPlan& plan, double g
   out.gradientMax = gradientMax;
   out.densityGradient.assign(static_cast<std::size_t>(kBins) * kBins, 0);
   if (progress) progress->start("Histograms");
-  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
-  for (std::int64_t c = 0; c < count; ++c) {
-    const auto& chunk = plan.chunks[c];
-    const auto w = chunkWindow(info, chunk, 1);  // the gradient's one-voxel apron
-    const Volume window = chunks.window(w[0], w[1]);
-    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+  // One layer of halo: the gradient's one-voxel apron.
+  forEachChunkWindow(chunks, plan, 1, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
     visitGrid(window, [&](const auto& grid) {
-      histogramsTyped(grid, window, chunk[0], chunk[1], gradientMax, out.densityGradient, sub.get());
+      histogramsTyped(grid, window, chunk[0], chunk[1], gradientMax, out.densityGradient, sub);
     });
-  }
+  });
   if (progress) progress->end();
   out.density.assign(kBins, 0);
   for (int g = 0; g < kBins; ++g)

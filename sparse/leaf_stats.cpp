@@ -73,16 +73,12 @@ LeafStats computeLeafStats(ScanChunks& chunks, const ChunkPlan& plan, io::Interr
   stats.maxGradient.assign(n, 0.f);
   std::vector<double> blockGradientMax(n, 0.0);
   if (progress) progress->start("Leaf statistics");
-  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
-  for (std::int64_t c = 0; c < count; ++c) {
-    const auto& chunk = plan.chunks[c];
-    const auto w = chunkWindow(info, chunk, 1);  // the gradient's one-voxel apron
-    const Volume window = chunks.window(w[0], w[1]);
-    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+  // One layer of halo: the gradient's one-voxel apron.
+  forEachChunkWindow(chunks, plan, 1, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
     visitGrid(window, [&](const auto& grid) {
-      statsTyped(grid, window, chunk[0], chunk[1], stats, blockGradientMax, sub.get());
+      statsTyped(grid, window, chunk[0], chunk[1], stats, blockGradientMax, sub);
     });
-  }
+  });
   if (progress) progress->end();
   // The maximum of the blocks' maxima: the same whatever the chunks.
   for (double g : blockGradientMax) stats.gradientMax = std::max(stats.gradientMax, g);

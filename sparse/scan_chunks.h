@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/progress.h"
+#include "io/sub_progress.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -63,5 +64,21 @@ std::unique_ptr<ScanChunks> vdbFileChunks(const std::string& path);
 // The window of chunk c with `haloLayers` block layers of halo on each side, in slices.
 std::array<std::int64_t, 2> chunkWindow(const VolumeInfo& info, const std::array<std::int64_t, 2>& chunk,
                                         std::int64_t haloLayers);
+
+// Visits the plan's chunks in z order: fn(chunk, window, progress) with the window of the chunk
+// and `haloLayers` of halo, and the chunk's share of `progress` (null when progress is).
+template <typename Fn>
+void forEachChunkWindow(ScanChunks& chunks, const ChunkPlan& plan, std::int64_t haloLayers, io::Interrupter* progress,
+                        Fn&& fn) {
+  const VolumeInfo& info = chunks.header().info();
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  for (std::int64_t c = 0; c < count; ++c) {
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, haloLayers);
+    const Volume window = chunks.window(w[0], w[1]);
+    io::SubProgress sub(progress, static_cast<int>(100 * c / count), static_cast<int>(100 * (c + 1) / count));
+    fn(chunk, window, sub.get());
+  }
+}
 
 }  // namespace ctvdb::sparse
