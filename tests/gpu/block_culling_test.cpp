@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/memory_source.h"
+#include "tests/gpu/culling_scaffold.h"
 #include "io/transfer_function_1d.h"
 #include "sparse/ingest.h"
 #include "sparse/leaf_stats.h"
@@ -18,60 +19,10 @@
 
 using namespace ctvdb;
 using gpu::OpacitySat1D;
+using culling_test::Dense;
+using culling_test::randomScan;
 
 namespace {
-
-struct Dense {
-  io::ScanInfo info;
-  std::vector<std::uint16_t> v;
-  double at(std::int64_t x, std::int64_t y, std::int64_t z) const {
-    x = std::clamp<std::int64_t>(x, 0, info.dims[0] - 1);
-    y = std::clamp<std::int64_t>(y, 0, info.dims[1] - 1);
-    z = std::clamp<std::int64_t>(z, 0, info.dims[2] - 1);
-    return v[static_cast<std::size_t>((z * info.dims[1] + y) * info.dims[0] + x)];
-  }
-  double trilinear(double x, double y, double z) const {
-    const double p[3] = {x, y, z};
-    std::int64_t b[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-      b[a] = static_cast<std::int64_t>(std::floor(p[a]));
-      f[a] = p[a] - b[a];
-    }
-    double s = 0;
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k)
-          s += (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]) * at(b[0] + i, b[1] + j, b[2] + k);
-    return s;
-  }
-};
-
-// Blocks of random constants, noisy blocks and air; dims not multiples of 8.
-Dense randomScan(std::mt19937& rng, std::array<std::int64_t, 3> dims) {
-  Dense d;
-  d.info.dims = dims;
-  d.info.type = io::VoxelType::UInt16;
-  std::uniform_int_distribution<int> kind(0, 3), level(0, 1000), noise(-60, 60);
-  std::vector<int> blockKind, blockLevel;
-  const std::int64_t nb = ((dims[0] + 7) / 8) * ((dims[1] + 7) / 8) * ((dims[2] + 7) / 8);
-  for (std::int64_t i = 0; i < nb; ++i) {
-    blockKind.push_back(kind(rng));
-    blockLevel.push_back(level(rng));
-  }
-  d.v.resize(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]));
-  std::size_t i = 0;
-  for (std::int64_t z = 0; z < dims[2]; ++z)
-    for (std::int64_t y = 0; y < dims[1]; ++y)
-      for (std::int64_t x = 0; x < dims[0]; ++x) {
-        const std::int64_t b = ((z / 8) * ((dims[1] + 7) / 8) + y / 8) * ((dims[0] + 7) / 8) + x / 8;
-        int value = 0;
-        if (blockKind[b] == 1) value = blockLevel[b];
-        else if (blockKind[b] >= 2) value = std::clamp(blockLevel[b] + noise(rng), 0, 1000);
-        d.v[i++] = static_cast<std::uint16_t>(value);
-      }
-  return d;
-}
 
 // Narrow opaque spikes and zero-opacity gaps, so that interpolation between entries matters.
 io::TransferFunction1D randomTf(std::mt19937& rng) {
@@ -147,7 +98,9 @@ TEST(BlockCulling, NoFalseNegativesOnRandomScansAndTfs) {
             double p[3];
             for (int a = 0; a < 3; ++a)
               p[a] = std::clamp(8.0 * b[a] - 0.5 + 8.0 * u(rng), 0.0, static_cast<double>(d.info.dims[a] - 1));
-            need = lutAlpha(alpha, norm(d.trilinear(p[0], p[1], p[2]))) > 0;
+            double value = 0, gm = 0;
+            d.sample(p, &value, &gm);
+            need = lutAlpha(alpha, norm(value)) > 0;
           }
           const bool act = active[stats.index(bx, by, bz)] != 0;
           needed += need;
