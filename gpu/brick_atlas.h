@@ -21,6 +21,15 @@
 // while the slots last. Every active brick is shown at some level, so the part is never blank.
 // A level-L brick is a brick of the level-L volume (brickVoxels^3 of its voxels, with the apron);
 // the shader maps a scan position p to the level's voxel coordinate (p + 0.5) / 2^L - 0.5.
+//
+// Bricks are chosen by visibility and by the transfer function: with a view frustum (gpu/
+// frame_geometry.h), active bricks wholly outside it are culled: not counted against the budget,
+// not uploaded, so a zoomed-in view at a small budget shows finer levels. A ray starts at the
+// eye inside the frustum and its every sample, gradient and iso-refinement position lies on the
+// ray, so no ray reads a culled brick's page-table entry; the test box of a brick is its cell
+// grown by the apron (kApron voxels, more than the half voxel by which the shader's position
+// clamp moves a sample at the scan's border, and the float rounding). A culled brick's page entry
+// stays mapped when the brick is still resident (as any cached brick), else it says empty.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -30,9 +39,12 @@
 
 namespace ctvdb::gpu {
 
+struct Frustum;
+
 struct BrickAtlasStats {
   std::int64_t activeLeaves = 0;
-  std::int64_t activeBricks = 0;
+  std::int64_t activeBricks = 0;     // active (by the TF and clip box) and in the view: counted
+  std::int64_t culledBricks = 0;     // active but wholly outside the view frustum: not counted
   std::int64_t residentBricks = 0;   // active plus those cached from earlier transfer functions
   std::int64_t uploadedBricks = 0;   // by the last update
   std::int64_t atlasBytes = 0;       // the atlas texture's size
@@ -57,7 +69,12 @@ class BrickAtlas {
 
   // activeLeaves: per 8^3 leaf, in sparse::LeafStats order, 1 if visible. eye: the camera in
   // index space, to rank bricks for the level of detail (nearest finest); null: brick order.
-  void update(const std::vector<std::uint8_t>& activeLeaves, const std::array<double, 3>* eye = nullptr);
+  // view: the view frustum in index space (Frustum::toIndexSpace); null: no culling by the view.
+  void update(const std::vector<std::uint8_t>& activeLeaves, const std::array<double, 3>* eye = nullptr,
+              const Frustum* view = nullptr);
+  // Per brick of the scan (brick order): 1 where its test box (cell grown by the apron) is not
+  // wholly outside `view` (index space).
+  std::vector<std::uint8_t> bricksInView(const Frustum& view) const;
 
   // The budget in bytes for the atlas texture (0: none, the atlas grows as needed). Takes effect
   // at the next update, which then reallocates when the atlas is larger.

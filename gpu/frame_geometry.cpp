@@ -62,6 +62,42 @@ Vec3 FrameGeometry::rayDirection(int x, int y) const {
                     forward[2] + sx * right[2] + sy * up[2]});
 }
 
+Frustum viewFrustum(const FrameGeometry& g) {
+  const double b = g.tanHalfFovY, a = g.tanHalfFovY * g.aspect;
+  // Inward normals: the right side holds forward + a * right, so its normal is a * forward - right.
+  const Vec3 normals[5] = {g.forward,
+                           normalize({a * g.forward[0] + g.right[0], a * g.forward[1] + g.right[1], a * g.forward[2] + g.right[2]}),
+                           normalize({a * g.forward[0] - g.right[0], a * g.forward[1] - g.right[1], a * g.forward[2] - g.right[2]}),
+                           normalize({b * g.forward[0] + g.up[0], b * g.forward[1] + g.up[1], b * g.forward[2] + g.up[2]}),
+                           normalize({b * g.forward[0] - g.up[0], b * g.forward[1] - g.up[1], b * g.forward[2] - g.up[2]})};
+  Frustum f;
+  for (int i = 0; i < 5; ++i) {
+    const Vec3& n = normals[i];
+    f.planes[i] = {n[0], n[1], n[2], -(n[0] * g.eye[0] + n[1] * g.eye[1] + n[2] * g.eye[2])};
+  }
+  return f;
+}
+
+bool Frustum::outside(const Vec3& lo, const Vec3& hi) const {
+  for (const auto& p : planes) {
+    // The corner farthest along the normal: if even it is outside, the whole box is.
+    double v = p[3];
+    for (int a = 0; a < 3; ++a) v += p[a] * (p[a] >= 0 ? hi[a] : lo[a]);
+    if (v < 0) return true;
+  }
+  return false;
+}
+
+Frustum Frustum::toIndexSpace(const Vec3& origin, const Vec3& spacing) const {
+  Frustum f;
+  for (int i = 0; i < 5; ++i) {
+    const auto& p = planes[i];
+    f.planes[i] = {p[0] * spacing[0], p[1] * spacing[1], p[2] * spacing[2],
+                   p[3] + p[0] * origin[0] + p[1] * origin[1] + p[2] * origin[2]};
+  }
+  return f;
+}
+
 bool intersectBox(const Vec3& o, const Vec3& dir, const Vec3& lo, const Vec3& hi, double* t0, double* t1,
                   int* entryAxis, int* entrySign) {
   double tNear = -1e300, tFar = 1e300;

@@ -24,6 +24,19 @@ struct FrameGeometry {
 
 FrameGeometry frameGeometry(const io::ScanInfo& scan, const RenderParams& params);
 
+// The view frustum: the pyramid of the camera's rays, apex at the eye, its four sides through the
+// edges of the image (the rays through pixel centres lie inside), and the plane through the eye
+// facing forward (rays start at the eye, t >= 0; there is no far plane). Each plane is a
+// half-space n . x + d >= 0 (inside). A box is outside when all of it is outside one plane:
+// conservative, a box near an edge of the pyramid may count as inside.
+struct Frustum {
+  std::array<std::array<double, 4>, 5> planes{};  // (n, d): near, left, right, bottom, top
+  bool outside(const Vec3& lo, const Vec3& hi) const;
+  // The same frustum in index space, x_world = origin + spacing * x_index per axis.
+  Frustum toIndexSpace(const Vec3& origin, const Vec3& spacing) const;
+};
+Frustum viewFrustum(const FrameGeometry& g);
+
 // Ray/box intersection: false if missed; otherwise [t0, t1] with t0 >= 0. `entryAxis` is the
 // axis (0..2) of the face the ray enters through and `entrySign` its outward normal's sign
 // (-1 or +1), or entryAxis = -1 when the ray starts inside.

@@ -6,13 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
+#include "gpu/aux_levels.h"
 #include "gpu/block_culling.h"
 #include "gpu/block_culling_2d.h"
 #include "gpu/frame_geometry.h"
 #include "gpu/preintegration.h"
 #include "gpu/raycast_program.h"
+#include "sparse/lod_level.h"
 
 namespace ctvdb::gpu {
 namespace {
@@ -57,7 +60,7 @@ GlRaycaster::GlRaycaster(const sparse::Volume& volume, const sparse::LeafStats& 
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(tf2dTexture_, 0, 0, 0, n, n, GL_RGBA, GL_FLOAT, table2d_.data());
   gpuMemory_ = queryGpuMemory();
-  atlas_->setBudget(defaultAtlasBudget(gpuMemory_));
+  budget_ = defaultAtlasBudget(gpuMemory_);
 }
 
 GlRaycaster::~GlRaycaster() {
@@ -75,8 +78,21 @@ void GlRaycaster::setTransferFunction(const io::TransferFunction1D& tf) {
 }
 
 void GlRaycaster::setAtlasBudget(std::int64_t bytes) {
-  atlas_->setBudget(bytes);
+  budget_ = std::max<std::int64_t>(0, bytes);
   activeKey_.clear();
+}
+
+GpuMemoryStats GlRaycaster::memoryStats() const {
+  GpuMemoryStats m;
+  const auto& b = atlas_->bricks();
+  const auto& l = atlas_->leaves();
+  m.atlas = atlas_->atlasTexture() ? atlas_->stats().atlasBytes : 0;
+  m.pageTable = std::int64_t(b[0]) * b[1] * b[2] * 4;
+  m.occupancy = std::int64_t(l[0]) * l[1] * l[2];
+  m.lookupTables = 256 * 16 + 2 * std::int64_t(io::kTf2dSize) * io::kTf2dSize * 16;
+  m.aux = aux_.bytes;
+  m.budget = budget_;
+  return m;
 }
 
 void GlRaycaster::setTransferFunction2D(const io::TransferFunction2D& tf) {
@@ -104,26 +120,102 @@ GLuint makeDense3D(GLenum internal, const std::array<std::int64_t, 3>& d, bool l
 
 }  // namespace
 
-void GlRaycaster::setLhVolume(const LhPairVolume& lh) {
+void GlRaycaster::setLhVolume(const LhPairVolume& lh) { setLhVolume(LhPairVolume(lh)); }
+
+void GlRaycaster::setLhVolume(LhPairVolume&& lh) {
   if (lh.dims != volume_.scan().dims) throw std::invalid_argument("the LH volume does not match the scan");
-  if (lhTexture_) glDeleteTextures(1, &lhTexture_);
-  lhTexture_ = makeDense3D(GL_RG32F, lh.dims, true);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(lh.dims[0]), GLsizei(lh.dims[1]), GLsizei(lh.dims[2]), GL_RG,
-                      GL_FLOAT, lh.values.data());
-  lhRanges_ = lhLeafRanges(lh);
+  if (aux_.kind == "lh") freeAuxTexture();
+  lhVolume_ = std::move(lh);
+  lhRanges_.reset();
   ++auxVersion_;
 }
 
-void GlRaycaster::setFeatureSize(const SizeBinVolume& bins) {
+void GlRaycaster::setFeatureSize(const SizeBinVolume& bins) { setFeatureSize(SizeBinVolume(bins)); }
+
+void GlRaycaster::setFeatureSize(SizeBinVolume&& bins) {
   if (bins.dims != volume_.scan().dims) throw std::invalid_argument("the feature-size volume does not match the scan");
-  if (sizeBinTexture_) glDeleteTextures(1, &sizeBinTexture_);
-  sizeBinTexture_ = makeDense3D(GL_R8UI, bins.dims, false);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage3D(sizeBinTexture_, 0, 0, 0, 0, GLsizei(bins.dims[0]), GLsizei(bins.dims[1]), GLsizei(bins.dims[2]),
-                      GL_RED_INTEGER, GL_UNSIGNED_BYTE, bins.bins.data());
-  binRanges_ = sizeBinLeafRanges(bins);
+  if (aux_.kind == "fs") freeAuxTexture();
+  sizeBins_ = std::move(bins);
+  binRanges_.reset();
   ++auxVersion_;
+}
+
+void GlRaycaster::freeAuxTexture() {
+  const GLuint textures[2] = {lhTexture_, sizeBinTexture_};
+  glDeleteTextures(2, textures);
+  lhTexture_ = sizeBinTexture_ = 0;
+  aux_ = AuxTextureInfo{};
+}
+
+// The aux texture of the frame's mode at the finest level (and format) within half the room the
+// fixed textures leave; the atlas gets the rest of the budget.
+void GlRaycaster::updateAuxTexture(const RenderParams& params) {
+  const bool lh = isLh(params.mode), fs = isFs(params.mode);
+  if ((aux_.kind == "lh" && !lh) || (aux_.kind == "fs" && !fs)) freeAuxTexture();
+  const GpuMemoryStats m = memoryStats();
+  const std::int64_t room = budget_ > 0 ? std::max<std::int64_t>(0, budget_ - m.fixed()) : 0;
+  const std::int64_t auxRoom = budget_ > 0 ? room / 2 : std::numeric_limits<std::int64_t>::max();
+  const auto& dims = volume_.scan().dims;
+  const auto voxels = [](const std::array<std::int64_t, 3>& d) { return d[0] * d[1] * d[2]; };
+  if (lh || fs) {
+    // The finest (level, format): lh RG32F at level 0, else RG16 at levels 0, 1, ...; fs R8UI.
+    int level = 0;
+    std::string format = lh ? "RG32F" : "R8UI";
+    std::int64_t bytes = voxels(dims) * (lh ? 8 : 1);
+    if (bytes > auxRoom && lh) {
+      format = "RG16";
+      bytes = voxels(dims) * 4;
+    }
+    const int perVoxel = lh ? 4 : 1;
+    while (bytes > auxRoom) {
+      const auto d = sparse::lodDims(dims, level);
+      if (d[0] == 1 && d[1] == 1 && d[2] == 1) break;  // the coarsest: one voxel
+      ++level;
+      bytes = voxels(sparse::lodDims(dims, level)) * perVoxel;
+    }
+    const char* kind = lh ? "lh" : "fs";
+    if (aux_.kind != kind || aux_.level != level || aux_.format != format) {
+      freeAuxTexture();
+      const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
+      if (lh) {
+        if (!lhVolume_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
+        std::optional<LhPairVolume> coarse;
+        for (int l = 0; l < level; ++l) coarse = downsampleLhPair(coarse ? *coarse : *lhVolume_);
+        const LhPairVolume& v = coarse ? *coarse : *lhVolume_;
+        lhTexture_ = makeDense3D(format == "RG16" ? GL_RG16 : GL_RG32F, v.dims, true);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        if (format == "RG16") {
+          const std::vector<std::uint16_t> q = quantizeLhPair(v, vmin, vmax);
+          glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]), GL_RG,
+                              GL_UNSIGNED_SHORT, q.data());
+          aux_.maxError = lhQuantizationError(vmin, vmax);
+        } else {
+          glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]), GL_RG,
+                              GL_FLOAT, v.values.data());
+        }
+        lhRanges_ = lhLeafRangesAtLevel(v, level, dims);
+        aux_.dims = v.dims;
+      } else {
+        if (!sizeBins_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
+        std::optional<SizeBinVolume> coarse;
+        for (int l = 0; l < level; ++l) coarse = downsampleSizeBins(coarse ? *coarse : *sizeBins_);
+        const SizeBinVolume& v = coarse ? *coarse : *sizeBins_;
+        sizeBinTexture_ = makeDense3D(GL_R8UI, v.dims, false);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTextureSubImage3D(sizeBinTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]),
+                            GL_RED_INTEGER, GL_UNSIGNED_BYTE, v.bins.data());
+        binRanges_ = sizeBinLeafRangesAtLevel(v, level, dims);
+        aux_.dims = v.dims;
+      }
+      aux_.kind = kind;
+      aux_.level = level;
+      aux_.format = format;
+      aux_.bytes = bytes;
+      ++auxVersion_;
+    }
+  }
+  // The atlas: what is left (one slot at least); no budget, none.
+  atlas_->setBudget(budget_ > 0 ? std::max<std::int64_t>(1, room - aux_.bytes) : 0);
 }
 
 void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
@@ -157,16 +249,29 @@ void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
                 (long long)leafHi[2], (long long)atlas_->budget());
   key += buffer;
   // Levels of detail are ranked by the distance to the eye: with more than one level in use, a
-  // camera move (by a brick or more) chooses again.
+  // camera move (by a brick or more) chooses again; so does a change of the bricks in view.
   const FrameGeometry g = frameGeometry(volume_.scan(), params);
   std::array<double, 3> eye;
   for (int a = 0; a < 3; ++a) eye[a] = (g.eye[a] - volume_.scan().origin[a]) / volume_.scan().spacing[a];
+  std::string eyeKey;
   if (atlas_->stats().coarsestLevel() > 0) {
     std::snprintf(buffer, sizeof(buffer), "|eye:%lld,%lld,%lld", (long long)std::floor(eye[0] / atlas_->brickVoxels()),
                   (long long)std::floor(eye[1] / atlas_->brickVoxels()), (long long)std::floor(eye[2] / atlas_->brickVoxels()));
-    key += buffer;
+    eyeKey = buffer;
   }
-  if (key == activeKey_) return;
+  Frustum view;
+  std::vector<std::uint8_t> inView;
+  if (frustumCulling_) {
+    view = viewFrustum(g).toIndexSpace(volume_.scan().origin, volume_.scan().spacing);
+    inView = atlas_->bricksInView(view);
+  }
+  if (key == activeKey_) {
+    if (inView == inView_ && eyeKey == eyeKey_) return;
+    atlas_->update(activeLeaves_, &eye, frustumCulling_ ? &view : nullptr);
+    inView_ = std::move(inView);
+    eyeKey_ = eyeKey;
+    return;
+  }
   const std::size_t leafCount = static_cast<std::size_t>(atlas_->leaves()[0]) * atlas_->leaves()[1] * atlas_->leaves()[2];
   std::vector<std::uint8_t> active;
   if (!culling_) {
@@ -194,8 +299,11 @@ void GlRaycaster::updateActiveLeaves(const RenderParams& params) {
       for (std::int64_t x = 0; x < n[0]; ++x)
         if (x < leafLo[0] || x > leafHi[0] || y < leafLo[1] || y > leafHi[1] || z < leafLo[2] || z > leafHi[2])
           active[static_cast<std::size_t>((z * n[1] + y) * n[0] + x)] = 0;
-  atlas_->update(active, &eye);
+  atlas_->update(active, &eye, frustumCulling_ ? &view : nullptr);
+  activeLeaves_ = std::move(active);
   activeKey_ = key;
+  inView_ = std::move(inView);
+  eyeKey_ = eyeKey;
 }
 
 void GlRaycaster::updatePreintegration(const RenderParams& params) {
@@ -231,8 +339,9 @@ void GlRaycaster::resizeTarget(int width, int height) {
 }
 
 void GlRaycaster::draw(const RenderParams& params) {
-  if (isLh(params.mode) && !lhTexture_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
-  if (isFs(params.mode) && !sizeBinTexture_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
+  if (isLh(params.mode) && !lhVolume_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
+  if (isFs(params.mode) && !sizeBins_) throw std::logic_error("fs mode without a feature size (setFeatureSize)");
+  updateAuxTexture(params);
   updateActiveLeaves(params);
   const bool preintegrated = params.preintegrated && supportsPreintegration(params.mode);
   if (preintegrated) updatePreintegration(params);
@@ -302,7 +411,16 @@ void GlRaycaster::draw(const RenderParams& params) {
   const double range = vmax > vmin ? vmax - vmin : 0.0;
   glUniform1f(loc("uDensityScale"), range > 0 ? float(texelScale * scale / range) : 0.0f);
   glUniform1f(loc("uDensityBias"), range > 0 ? float((-info.offset * scale - vmin) / range) : 0.0f);
-  glUniform2f(loc("uLhNormalize"), range > 0 ? float(1.0 / range) : 0.0f, range > 0 ? float(-vmin / range) : 0.0f);
+  if (aux_.format == "RG16") glUniform2f(loc("uLhNormalize"), 1.0f, 0.0f);  // stored normalized
+  else glUniform2f(loc("uLhNormalize"), range > 0 ? float(1.0 / range) : 0.0f, range > 0 ? float(-vmin / range) : 0.0f);
+  {
+    const double s = std::ldexp(1.0, aux_.level);
+    const bool full = aux_.level == 0;  // exactly uDims, so the lookup is the unbudgeted one
+    glUniform3f(loc("uLhDims"), float(full ? double(scan.dims[0]) : s * double(aux_.dims[0])),
+                float(full ? double(scan.dims[1]) : s * double(aux_.dims[1])),
+                float(full ? double(scan.dims[2]) : s * double(aux_.dims[2])));
+    glUniform1i(loc("uSizeBinLevel"), aux_.level);
+  }
   glUniform3f(loc("uGradientScale"), float(texelScale * scale / (2 * scan.spacing[0])),
               float(texelScale * scale / (2 * scan.spacing[1])), float(texelScale * scale / (2 * scan.spacing[2])));
   glUniform4f(loc("uLight"), float(params.light.ka), float(params.light.kd), float(params.light.ks),

@@ -21,6 +21,28 @@
 
 namespace ctvdb::gpu {
 
+// What the GPU holds for a GlRaycaster, in bytes: the atlas, the page table (4 B a brick), the
+// occupancy (1 B a leaf), the lookup tables (1D TF 4 KiB, 2D TF 1 MiB, and the pre-integration
+// table's 1 MiB, counted whether or not a pre-integrated frame made it yet) and the aux texture of
+// the lh / fs modes. Not counted: the frame's colour target (width x height x 4 B) and the program.
+struct GpuMemoryStats {
+  std::int64_t atlas = 0, pageTable = 0, occupancy = 0, lookupTables = 0, aux = 0;
+  std::int64_t budget = 0;  // the GPU budget (0: none)
+  std::int64_t fixed() const { return pageTable + occupancy + lookupTables; }
+  std::int64_t total() const { return atlas + fixed() + aux; }
+};
+
+// The aux texture on the GPU: the LH pair (lh modes) or the size bins (fs modes), at the level
+// and format the budget left room for (gpu/aux_levels.h).
+struct AuxTextureInfo {
+  std::string kind;                          // "lh", "fs"; empty: none on the GPU
+  int level = 0;                             // 2^level times coarser per axis than the scan
+  std::array<std::int64_t, 3> dims{0, 0, 0}; // the texture's texels
+  std::string format;                        // "RG32F", "RG16" (normalized over the scan's range), "R8UI"
+  std::int64_t bytes = 0;
+  double maxError = 0;                       // RG16: the quantization's bound, values as read
+};
+
 class GlRaycaster {
  public:
   // A GL 4.5 context must be current. brickVoxels: the cache's brick side (a multiple of 8).
@@ -35,26 +57,47 @@ class GlRaycaster {
   // see nothing. Uploaded as a 256 x 256 RGBA32F texture (GL_LINEAR, clamp to edge).
   void setTransferFunction2D(const io::TransferFunction2D& tf);
 
-  // The LH pair of the lh modes (thesis §3.4.2): one dense RG32F 3D texture of the values as read
-  // (not bricked; 8 bytes a voxel, outside the atlas budget), GL_LINEAR, clamp to edge. The lh
-  // modes classify by the 2D TF and upload only the bricks of the leaves it makes visible
-  // (gpu/block_culling_lh_fs.h), as do the fs modes.
+  // The LH pair of the lh modes (thesis §3.4.2): one dense 3D texture (not bricked), GL_LINEAR,
+  // clamp to edge: RG32F of the values as read (8 bytes a voxel) when the budget has room, else
+  // RG16 and coarser levels (gpu/aux_levels.h, see setAtlasBudget). The lh modes classify by the
+  // 2D TF and upload only the bricks of the leaves it makes visible (gpu/block_culling_lh_fs.h),
+  // as do the fs modes. The volume is kept (a copy; the rvalue overload moves it) and uploaded by
+  // the first lh frame.
   void setLhVolume(const LhPairVolume& lh);
+  void setLhVolume(LhPairVolume&& lh);
   void setLhVolume(const sparse::LhVolume& lh) { setLhVolume(denseLhPair(lh)); }
   // The feature-size bins of the fs modes (thesis §3.5.2): one dense R8UI 3D texture of
-  // FeatureSize::sizeBin per voxel, read nearest (texelFetch). Pores: the 2D TF; the rest: the 1D TF.
+  // FeatureSize::sizeBin per voxel, read nearest (texelFetch), or a coarser level of it (the
+  // largest pore bin, so no pore is lost). Pores: the 2D TF; the rest: the 1D TF.
   void setFeatureSize(const SizeBinVolume& bins);
+  void setFeatureSize(SizeBinVolume&& bins);
   void setFeatureSize(const sparse::FeatureSize& fs) { setFeatureSize(denseSizeBins(fs)); }
 
   // Culling by the transfer function (on by default). Off: every leaf is active (for tests and
   // benchmarks; the image does not change).
   void setCulling(bool enabled) { culling_ = enabled; }
   bool culling() const { return culling_; }
-  // The atlas's GPU memory budget in bytes (gpu/brick_atlas.h; 0: none). The default is
-  // defaultAtlasBudget(gpuMemory()): 3/4 of the free memory where the driver tells it, else 512 MiB.
+  // Culling by the view frustum (on by default; gpu/brick_atlas.h): bricks wholly outside the
+  // view are not counted against the budget nor uploaded. Off: every active brick counts (the
+  // image does not change where the budget holds them all).
+  void setFrustumCulling(bool enabled) { frustumCulling_ = enabled; }
+  bool frustumCulling() const { return frustumCulling_; }
+
+  // The GPU memory budget in bytes (0: none) for everything the raycaster puts on the GPU
+  // (GpuMemoryStats: the atlas, page table, occupancy, lookup tables and aux texture; the name
+  // is the atlas's, which takes most of it). The default is defaultAtlasBudget(gpuMemory()): 3/4
+  // of the free memory where the driver tells it, else 512 MiB. Of the room the fixed textures
+  // leave, the aux texture of the frame's mode (only that one is on the GPU) takes at most half:
+  // the LH pair as RG32F at full resolution, else RG16 at the finest level that fits; the size
+  // bins at the finest level that fits; the atlas takes the rest (gpu/brick_atlas.h's levels of
+  // detail). The total stays within the budget unless the budget is below the fixed textures
+  // plus one atlas slot plus the coarsest aux level (the least the raycaster can draw with).
   void setAtlasBudget(std::int64_t bytes);
-  std::int64_t atlasBudget() const { return atlas_->budget(); }
+  std::int64_t atlasBudget() const { return budget_; }
   const GpuMemoryInfo& gpuMemory() const { return gpuMemory_; }
+  // What the GPU holds now (after the last frame).
+  GpuMemoryStats memoryStats() const;
+  const AuxTextureInfo& auxTexture() const { return aux_; }
 
   // Draws the frame into the framebuffer object (no read-back). The lh (fs) modes throw
   // std::logic_error without an LH volume (feature size).
@@ -68,6 +111,8 @@ class GlRaycaster {
 
  private:
   void updateActiveLeaves(const RenderParams& params);
+  void updateAuxTexture(const RenderParams& params);
+  void freeAuxTexture();
   void updatePreintegration(const RenderParams& params);
   void resizeTarget(int width, int height);
 
@@ -84,10 +129,18 @@ class GlRaycaster {
   unsigned tfTexture_ = 0, fbo_ = 0, colour_ = 0, vao_ = 0;
   unsigned preintTexture_ = 0;  // pre-integrated dvr modes, built for preintKey_
   std::string preintKey_;
-  std::optional<LhLeafRanges> lhRanges_;         // lh modes' per-leaf ranges
+  std::optional<LhPairVolume> lhVolume_;         // lh modes' pair, full resolution
+  std::optional<SizeBinVolume> sizeBins_;        // fs modes' bins
+  AuxTextureInfo aux_;                           // what lhTexture_ / sizeBinTexture_ hold
+  std::optional<LhLeafRanges> lhRanges_;         // lh modes' per-leaf ranges, of the texture's level
   std::optional<SizeBinLeafRanges> binRanges_;   // fs modes'
   int auxVersion_ = 0;
   bool culling_ = true;
+  bool frustumCulling_ = true;
+  std::int64_t budget_ = 0;
+  std::vector<std::uint8_t> activeLeaves_;  // by the TF and clip box, for activeKey_
+  std::vector<std::uint8_t> inView_;        // bricks in the view frustum at the last atlas update
+  std::string eyeKey_;
   GpuMemoryInfo gpuMemory_;
   int targetWidth_ = 0, targetHeight_ = 0;
   std::string activeKey_;  // what the atlas's active leaves were computed for

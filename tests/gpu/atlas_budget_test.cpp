@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "gpu/frame_geometry.h"
 #include "gpu/gl_raycaster.h"
 #include "gpu/gpu_memory.h"
 #include "io/memory_source.h"
@@ -96,11 +97,13 @@ TEST_F(AtlasBudgetTest, TooSmallABudgetStillShowsTheWholePartAtCoarserLevels) {
     ASSERT_GT(covered, want.size() / 10);
     for (std::int64_t slots : {std::int64_t(1), std::int64_t(3), activeBricks / 4, activeBricks - 1}) {
       GlRaycaster gl(s.volume, s.stats, 16);
-      gl.setAtlasBudget(slots * slot + slot / 2);
+      // The budget covers everything on the GPU: the fixed textures, and so many atlas slots.
+      gl.setAtlasBudget(gl.memoryStats().fixed() + slots * slot + slot / 2);
       gl.setTransferFunction(io::transferFunctionPreset("part"));
       const Image img = gl.render(p);
       const auto& st = gl.atlas().stats();
-      EXPECT_LE(st.atlasBytes, gl.atlasBudget()) << slots;
+      EXPECT_LE(st.atlasBytes, slots * slot + slot / 2) << slots;
+      EXPECT_LE(gl.memoryStats().total(), gl.atlasBudget()) << slots;
       EXPECT_GT(st.coarsestLevel(), 0) << slots;
       EXPECT_EQ(std::accumulate(st.bricksAtLevel.begin(), st.bricksAtLevel.end(), std::int64_t(0)), st.activeBricks);
       const std::vector<bool> got = silhouette(img);
@@ -126,8 +129,9 @@ TEST_F(AtlasBudgetTest, TheAtlasNeverExceedsTheBudgetAcrossTransferFunctionsAndC
   const std::int64_t slot = gl.atlas().stats().slotBytes > 0 ? gl.atlas().stats().slotBytes : 20 * 20 * 20 * 2;
   const char* presets[] = {"part", "dense", "part-translucent"};
   int k = 0;
+  const std::int64_t fixed = gl.memoryStats().fixed();
   for (std::int64_t slots : {2, 7, 30, 90, 400}) {
-    gl.setAtlasBudget(slots * slot);
+    gl.setAtlasBudget(fixed + slots * slot);
     for (const char* preset : presets) {
       gl.setTransferFunction(io::transferFunctionPreset(preset));
       RenderParams p = frame(RenderMode::Dvr);
@@ -141,6 +145,7 @@ TEST_F(AtlasBudgetTest, TheAtlasNeverExceedsTheBudgetAcrossTransferFunctionsAndC
       const auto& st = gl.atlas().stats();
       EXPECT_LE(st.atlasBytes, slots * slot) << slots << " " << preset;
       EXPECT_LE(st.residentBricks * slot, slots * slot);
+      EXPECT_LE(gl.memoryStats().total(), gl.atlasBudget());
       EXPECT_EQ(std::accumulate(st.bricksAtLevel.begin(), st.bricksAtLevel.end(), std::int64_t(0)), st.activeBricks);
     }
   }
@@ -155,11 +160,11 @@ TEST_F(AtlasBudgetTest, AnAmpleBudgetGivesTheUnbudgetedImage) {
     RenderParams p = frame(m);
     p.width = p.height = 64;
     none.render(p);
-    ample.setAtlasBudget(none.atlas().stats().activeBricks * none.atlas().stats().slotBytes);
+    ample.setAtlasBudget(ample.memoryStats().fixed() + none.atlas().stats().activeBricks * none.atlas().stats().slotBytes);
     const Image a = none.render(p), b = ample.render(p);
     EXPECT_EQ(maxDifference(a, b), 0) << toString(m);
     EXPECT_EQ(ample.atlas().stats().coarsestLevel(), 0);
-    EXPECT_LE(ample.atlas().stats().atlasBytes, ample.atlasBudget());
+    EXPECT_LE(ample.memoryStats().total(), ample.atlasBudget());
   }
 }
 
@@ -180,6 +185,140 @@ TEST_F(AtlasBudgetTest, TheClipBoxChoosesTheBricks) {
   EXPECT_LT(slab, whole / 2);
   const Image reference = renderReference(s.volume, io::transferFunctionPreset("part"), s.stats.gradientMax, p);
   EXPECT_GE(psnr(clipped, reference), 40.0);
+}
+
+// Frustum culling (bricks chosen by visibility): cameras that see part of the scan.
+RenderParams zoomed(RenderMode mode, double azimuth) {
+  RenderParams p = frame(mode);
+  p.camera.azimuthDeg = azimuth;
+  p.camera.distance = 0.55;
+  p.camera.fovYDeg = 28;
+  p.camera.target = {18, -10, 6};
+  return p;
+}
+
+std::size_t coveredPixels(const Image& img) {
+  const auto s = silhouette(img);
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), true));
+}
+
+TEST(ViewFrustum, BoxesBehindBesideAndInFront) {
+  io::ScanInfo scan;
+  scan.dims = {100, 100, 100};
+  RenderParams p;
+  p.camera.azimuthDeg = 0;
+  p.camera.elevationDeg = 0;
+  p.camera.fovYDeg = 30;
+  const FrameGeometry g = frameGeometry(scan, p);  // eye on +X, looking along -X at the centre
+  const Frustum f = viewFrustum(g);
+  const Vec3 c{49.5, 49.5, 49.5};
+  EXPECT_FALSE(f.outside({c[0] - 1, c[1] - 1, c[2] - 1}, {c[0] + 1, c[1] + 1, c[2] + 1}));
+  // Behind the eye, and far beside the view axis (30 degrees: the half width at the centre is
+  // about 0.27 of the distance).
+  EXPECT_TRUE(f.outside({g.eye[0] + 1, c[1] - 1, c[2] - 1}, {g.eye[0] + 3, c[1] + 1, c[2] + 1}));
+  const double r = g.eye[0] - c[0];
+  EXPECT_TRUE(f.outside({c[0] - 1, c[1] + 0.4 * r, c[2] - 1}, {c[0] + 1, c[1] + 0.4 * r + 2, c[2] + 1}));
+  EXPECT_TRUE(f.outside({c[0] - 1, c[1] - 1, c[2] - 0.4 * r - 2}, {c[0] + 1, c[1] + 1, c[2] - 0.4 * r}));
+  EXPECT_FALSE(f.outside({c[0] - 1, c[1] + 0.2 * r, c[2] - 1}, {c[0] + 1, c[1] + 0.2 * r + 2, c[2] + 1}));
+  // A box straddling a side plane is inside; every pixel's ray lies inside the frustum.
+  EXPECT_FALSE(f.outside({c[0] - 1, c[1] + 0.2 * r, c[2] - 1}, {c[0] + 1, c[1] + 0.4 * r, c[2] + 1}));
+  for (int y : {0, g.height - 1})
+    for (int x : {0, g.width - 1}) {
+      const Vec3 d = g.rayDirection(x, y);
+      for (const auto& pl : f.planes) EXPECT_GE(pl[0] * d[0] + pl[1] * d[1] + pl[2] * d[2], 0.0);
+    }
+  // Index space: the same answer for a box given in voxels.
+  scan.spacing = {0.5, 0.5, 2.0};
+  scan.origin = {3, -4, 10};
+  const FrameGeometry g2 = frameGeometry(scan, p);
+  const Frustum world = viewFrustum(g2), index = world.toIndexSpace(scan.origin, scan.spacing);
+  for (const Vec3& lo : {Vec3{0, 0, 0}, Vec3{40, 90, 40}, Vec3{45, 45, 45}, Vec3{0, 95, 95}}) {
+    const Vec3 hi{lo[0] + 4, lo[1] + 4, lo[2] + 4};
+    Vec3 wlo, whi;
+    for (int a = 0; a < 3; ++a) {
+      wlo[a] = scan.origin[a] + scan.spacing[a] * lo[a];
+      whi[a] = scan.origin[a] + scan.spacing[a] * hi[a];
+    }
+    EXPECT_EQ(index.outside(lo, hi), world.outside(wlo, whi));
+  }
+}
+
+// At an ample budget the culled frame is the unculled frame, for cameras that cull many bricks,
+// one inside the scan's box among them.
+TEST_F(AtlasBudgetTest, FrustumCullingLeavesTheImageUnchanged) {
+  const Scene& s = scene();
+  GlRaycaster culled(s.volume, s.stats, 16), all(s.volume, s.stats, 16);
+  all.setFrustumCulling(false);
+  for (GlRaycaster* gl : {&culled, &all}) {
+    gl->setAtlasBudget(0);
+    gl->setTransferFunction(io::transferFunctionPreset("part-translucent"));
+  }
+  RenderParams inside = zoomed(RenderMode::DvrShaded, 200);
+  inside.camera.distance = 0.2;  // the eye in the scan's box: bricks behind it are culled
+  std::int64_t culledSome = 0;
+  for (const RenderParams& base : {frame(RenderMode::DvrShaded), zoomed(RenderMode::DvrShaded, 35),
+                                   zoomed(RenderMode::DvrShaded, 130), inside}) {
+    for (RenderMode m : {RenderMode::DvrShaded, RenderMode::Iso, RenderMode::Dvr}) {
+      RenderParams p = base;
+      p.mode = m;
+      p.width = p.height = 64;
+      const Image a = culled.render(p), b = all.render(p);
+      EXPECT_EQ(maxDifference(a, b), 0) << toString(m) << " azimuth " << p.camera.azimuthDeg;
+      EXPECT_GT(coveredPixels(b), 0u);
+      EXPECT_EQ(all.atlas().stats().culledBricks, 0);
+      EXPECT_EQ(culled.atlas().stats().activeBricks + culled.atlas().stats().culledBricks,
+                all.atlas().stats().activeBricks);
+      culledSome = std::max(culledSome, culled.atlas().stats().culledBricks);
+    }
+  }
+  std::printf("[ frustum ] up to %lld of %lld active bricks culled\n", static_cast<long long>(culledSome),
+              static_cast<long long>(all.atlas().stats().activeBricks));
+  EXPECT_GT(culledSome, all.atlas().stats().activeBricks / 3);
+}
+
+// A small budget: the zoomed-in view counts only the bricks it sees, so it shows more of them at
+// level 0 than the whole view does; orbiting brings culled bricks into view, which are chosen
+// again (the frame covers what the unbudgeted frame covers: no blank).
+TEST_F(AtlasBudgetTest, AZoomedInViewShowsFinerLevelsAndOrbitingChoosesAgain) {
+  const Scene& s = scene();
+  GlRaycaster full(s.volume, s.stats, 16);
+  full.setAtlasBudget(0);
+  full.setTransferFunction(io::transferFunctionPreset("part"));
+  full.render(frame(RenderMode::DvrShaded));
+  const std::int64_t activeBricks = full.atlas().stats().activeBricks;
+  const std::int64_t slot = full.atlas().stats().slotBytes;
+  GlRaycaster gl(s.volume, s.stats, 16);
+  const std::int64_t budget = gl.memoryStats().fixed() + (activeBricks / 3) * slot;
+  gl.setAtlasBudget(budget);
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  gl.render(frame(RenderMode::DvrShaded));
+  const std::int64_t wholeLevel0 = gl.atlas().stats().bricksAtLevel[0];
+  EXPECT_GT(gl.atlas().stats().coarsestLevel(), 0);
+  EXPECT_LE(gl.memoryStats().total(), budget);
+  for (double azimuth : {35.0, 80.0, 125.0, 170.0, 215.0, 260.0, 305.0}) {
+    const RenderParams p = zoomed(RenderMode::DvrShaded, azimuth);
+    const Image img = gl.render(p);
+    const auto& st = gl.atlas().stats();
+    const Image ref = full.render(p);
+    std::printf("[ frustum ] azimuth %3.0f: %lld bricks in view of %lld, %lld at level 0 (whole view %lld), "
+                "%lld uploaded, PSNR %.1f dB\n",
+                azimuth, static_cast<long long>(st.activeBricks), static_cast<long long>(activeBricks),
+                static_cast<long long>(st.bricksAtLevel[0]), static_cast<long long>(wholeLevel0),
+                static_cast<long long>(st.uploadedBricks), psnr(img, ref));
+    EXPECT_LT(st.activeBricks, activeBricks) << azimuth;
+    EXPECT_GT(st.bricksAtLevel[0], wholeLevel0) << azimuth;
+    EXPECT_LE(gl.memoryStats().total(), budget) << azimuth;
+    // No blank: the part's silhouette is the unbudgeted one's.
+    const auto want = silhouette(ref), got = silhouette(img);
+    std::size_t both = 0, covered = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      covered += want[i];
+      both += want[i] && got[i];
+    }
+    ASSERT_GT(covered, want.size() / 10) << azimuth;
+    EXPECT_GE(double(both) / covered, 0.97) << azimuth;
+    EXPECT_GE(psnr(img, ref), 20.0) << azimuth;
+  }
 }
 
 }  // namespace
