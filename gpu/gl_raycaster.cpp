@@ -147,14 +147,21 @@ void GlRaycaster::freeAuxTexture() {
   aux_ = AuxTextureInfo{};
 }
 
-// The aux texture of the frame's mode at the finest level (and format) within half the room the
-// fixed textures leave; the atlas gets the rest of the budget.
+// The aux texture of the frame's mode at the finest level (and format) within the room the fixed
+// textures and the atlas's share leave; the atlas gets the rest of the budget.
 void GlRaycaster::updateAuxTexture(const RenderParams& params) {
   const bool lh = isLh(params.mode), fs = isFs(params.mode);
   if ((aux_.kind == "lh" && !lh) || (aux_.kind == "fs" && !fs)) freeAuxTexture();
   const GpuMemoryStats m = memoryStats();
   const std::int64_t room = budget_ > 0 ? std::max<std::int64_t>(0, budget_ - m.fixed()) : 0;
-  const std::int64_t auxRoom = budget_ > 0 ? room / 2 : std::numeric_limits<std::int64_t>::max();
+  // The atlas keeps half the room, or less where every brick of the scan needs less (the near-
+  // cubic slot grid's rounding included): that bound does not change with the TF or the view.
+  // One slot at least, the least it draws with.
+  const auto& b = atlas_->bricks();
+  const std::int64_t allBricks = std::int64_t(b[0]) * b[1] * b[2];
+  const std::int64_t slot = atlas_->stats().slotBytes;
+  const std::int64_t atlasShare = std::max(slot, std::min(room / 2, (allBricks + allBricks / 8 + 1) * slot));
+  const std::int64_t auxRoom = budget_ > 0 ? room - atlasShare : std::numeric_limits<std::int64_t>::max();
   const auto& dims = volume_.scan().dims;
   const auto voxels = [](const std::array<std::int64_t, 3>& d) { return d[0] * d[1] * d[2]; };
   if (lh || fs) {

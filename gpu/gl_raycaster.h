@@ -87,11 +87,13 @@ class GlRaycaster {
   // (GpuMemoryStats: the atlas, page table, occupancy, lookup tables and aux texture; the name
   // is the atlas's, which takes most of it). The default is defaultAtlasBudget(gpuMemory()): 3/4
   // of the free memory where the driver tells it, else 512 MiB. Of the room the fixed textures
-  // leave, the aux texture of the frame's mode (only that one is on the GPU) takes at most half:
-  // the LH pair as RG32F at full resolution, else RG16 at the finest level that fits; the size
-  // bins at the finest level that fits; the atlas takes the rest (gpu/brick_atlas.h's levels of
-  // detail). The total stays within the budget unless the budget is below the fixed textures
-  // plus one atlas slot plus the coarsest aux level (the least the raycaster can draw with).
+  // leave, the atlas keeps a share: half, or what every brick of the scan at level 0 needs where
+  // that is less (so the share depends neither on the TF nor on the view), one slot at least. The aux texture of the
+  // frame's mode (only that one is on the GPU) takes what fits in the rest: the LH pair as RG32F
+  // at full resolution, else RG16 at the finest level that fits; the size bins at the finest
+  // level that fits. The atlas then takes all the room the aux texture left (gpu/brick_atlas.h's
+  // levels of detail). The total stays within the budget unless the budget is below the fixed
+  // textures plus one atlas slot plus the coarsest aux level (the least the raycaster draws with).
   void setAtlasBudget(std::int64_t bytes);
   std::int64_t atlasBudget() const { return budget_; }
   const GpuMemoryInfo& gpuMemory() const { return gpuMemory_; }

@@ -227,7 +227,7 @@ std::int64_t auxBytes(const std::array<std::int64_t, 3>& dims, int level, int pe
 // finer choice; 0: none), and leaves the atlas `atlasRoom` where that allows.
 std::int64_t budgetFor(GlRaycaster& gl, std::int64_t atlasRoom, std::int64_t aux, std::int64_t finer) {
   std::int64_t room = std::max(atlasRoom, aux) + aux;
-  if (finer > 0) room = std::min(room, 2 * finer - 1);
+  if (finer > 0) room = std::min(room, 2 * finer - 2);
   return gl.memoryStats().fixed() + room;
 }
 
@@ -252,12 +252,17 @@ TEST_F(AuxBudgetTest, LhAtAmpleAndSmallerBudgets) {
       double minPsnr;
     };
     // Ample (the full pair fits), RG16 at full resolution, RG16 at levels 1 and 2.
-    for (const Case& c : {Case{0, "RG32F", INFINITY}, Case{0, "RG16", 60.0}, Case{1, "RG16", 20.0}, Case{2, "RG16", 13.0}}) {
+    // Last: the full pair with less than half the room, as every brick of this scan needs less
+    // than the other half (36 bricks of 16^3).
+    for (const Case& c : {Case{0, "RG32F", INFINITY}, Case{0, "RG16", 60.0}, Case{1, "RG16", 20.0}, Case{2, "RG16", 13.0},
+                          Case{-1, "RG32F", INFINITY}}) {
       GlRaycaster gl(s.volume, s.stats, 16);
       const bool rg32 = std::string(c.format) == "RG32F";
-      const std::int64_t aux = auxBytes(dims, c.level, rg32 ? 8 : 4);
+      const std::int64_t aux = auxBytes(dims, std::max(c.level, 0), rg32 ? 8 : 4);
       const std::int64_t finer = rg32 ? 0 : c.level == 0 ? auxBytes(dims, 0, 8) : auxBytes(dims, c.level - 1, 4);
-      const std::int64_t budget = budgetFor(gl, atlasRoom, aux, finer);
+      const std::int64_t budget =
+          c.level < 0 ? gl.memoryStats().fixed() + aux + 9 * atlasRoom / 8 : budgetFor(gl, atlasRoom, aux, finer);
+      if (c.level < 0) ASSERT_GT(aux, (budget - gl.memoryStats().fixed()) / 2);  // more than half the room
       // Where the aux texture's half is that small, the atlas's is too: it goes coarser as well.
       const bool atlasAmple = budget - gl.memoryStats().fixed() - aux >= atlasRoom;
       gl.setAtlasBudget(budget);
@@ -273,7 +278,7 @@ TEST_F(AuxBudgetTest, LhAtAmpleAndSmallerBudgets) {
                   static_cast<long long>(mem.total()), static_cast<long long>(budget), gl.atlas().stats().finestLevel(),
                   gl.atlas().stats().coarsestLevel(), db, maxDifference(img, reference), colouredPixels(img), covered);
       EXPECT_EQ(t.kind, "lh");
-      EXPECT_EQ(t.level, c.level);
+      EXPECT_EQ(t.level, std::max(c.level, 0));
       EXPECT_EQ(t.format, c.format);
       EXPECT_EQ(t.bytes, aux);
       EXPECT_EQ(mem.aux, aux);

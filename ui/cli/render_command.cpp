@@ -173,6 +173,18 @@ void addRenderCommand(CLI::App& app) {
       std::fprintf(stderr, "atlas budget: %.1f MB (%s%s), %lld active bricks shown: %s\n", gl.atlasBudget() / 1e6,
                    a->atlasBudgetMb ? "--atlas-budget-mb" : "default", mem.freeBytes ? (", driver: " + mem.source).c_str() : ", the driver does not tell free memory",
                    static_cast<long long>(s.activeBricks), levels.empty() ? "none" : levels.c_str());
+      if (const gpu::AuxTextureInfo& aux = gl.auxTexture(); !aux.kind.empty()) {
+        char error[96] = "";
+        if (aux.maxError > 0) std::snprintf(error, sizeof(error), ", quantization error <= %.3g", aux.maxError);
+        std::fprintf(stderr, "aux: %s %s at level %d (%dx), %lldx%lldx%lld texels, %.2f MB%s\n",
+                     aux.kind == "lh" ? "LH pair" : "size bins", aux.format.c_str(), aux.level, 1 << aux.level,
+                     static_cast<long long>(aux.dims[0]), static_cast<long long>(aux.dims[1]),
+                     static_cast<long long>(aux.dims[2]), aux.bytes / 1e6, error);
+      }
+      const gpu::GpuMemoryStats m = gl.memoryStats();
+      std::fprintf(stderr, "gpu memory: %.2f MB (atlas %.2f, page table and occupancy %.2f, lookup tables %.2f, aux %.2f)%s\n",
+                   m.total() / 1e6, m.atlas / 1e6, (m.pageTable + m.occupancy) / 1e6, m.lookupTables / 1e6, m.aux / 1e6,
+                   m.budget > 0 && m.total() > m.budget ? ", over the budget: the least it can draw with" : "");
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     io::writePng(a->out, toRgb(image));
