@@ -21,7 +21,10 @@
 #include "gpu/egl_context.h"
 #include "gpu/frame_geometry.h"
 #include "gpu/gl_raycaster.h"
+#include "gpu/reference_raycaster.h"
 #include "io/atomic_file.h"
+#include "io/transfer_function_2d.h"
+#include "sparse/lh.h"
 #include "ui/cli/render_options.h"
 #include "ui/cli/scan_options.h"
 
@@ -178,9 +181,104 @@ void benchRender(const cli::ScanArgs& scan, const cli::RenderArgs& render, const
   std::printf("vtk: %s\n", j["vtk"].dump().c_str());
 }
 
+// ctvdb bench render-budget SCAN: image error and frame time against the GPU budget, dvr-shaded
+// and lh side by side, for the whole view and a zoomed-in one (frustum culling on and off): PSNR
+// against the unbudgeted frame of the same view, median ms a frame, the levels the atlas shows,
+// the aux texture's level and format, the GPU total.
+struct BudgetBenchArgs {
+  std::vector<double> budgetsMb{512, 64, 32, 16, 8, 4};
+  std::string tf2dPath;
+  int frames = 3;
+};
+
+io::TransferFunction2D defaultLhTf() {  // the material side of a boundary warm, the air side blue
+  io::TransferFunction2D tf;
+  tf.widgets = {io::Widget::make(io::WidgetKind::Gauss, 150, 150, 200, 200, {1.0, 0.4, 0.2, 0.6}),
+                io::Widget::make(io::WidgetKind::Gauss, -90, -90, 200, 200, {0.2, 0.4, 1.0, 0.4})};
+  return tf;
+}
+
+void benchRenderBudget(const cli::ScanArgs& scan, const cli::RenderArgs& render, const BudgetBenchArgs& a) {
+  const sparse::Volume v = cli::loadVolume(scan);
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(v, cli::scanCache(scan));
+  const io::TransferFunction1D tf = cli::renderTransferFunction(render);
+  const double vmin = v.info().minValue, vmax = v.info().maxValue;
+  const io::TransferFunction2D tf2d = a.tf2dPath.empty() ? defaultLhTf() : io::loadTransferFunction2D(a.tf2dPath, vmin, vmax);
+  const gpu::LhPairVolume lh =
+      gpu::denseLhPair(sparse::computeLh(v, sparse::LhOptions{}, nullptr, &analysis.histograms));
+  gpu::RenderParams base = cli::renderParams(render, analysis);
+  gpu::EglContext context;
+  RenderBenchArgs timing;
+  timing.frames = a.frames;
+  timing.warmup = 1;
+  struct View {
+    const char* name;
+    gpu::Camera camera;
+    bool frustum;
+  };
+  gpu::Camera zoom = base.camera;
+  zoom.distance = 0.5;
+  zoom.fovYDeg = 25;
+  const View views[] = {{"whole", base.camera, true}, {"zoomed", zoom, true}, {"zoomed-nofc", zoom, false}};
+  std::printf("%s, %dx%d, step %g, %s\n", scan.path.c_str(), base.width, base.height, base.stepVoxels,
+              context.description().c_str());
+  std::printf("%-10s %-11s %7s %9s %8s %6s %7s %-14s %9s %9s\n", "mode", "view", "budget", "gpu MB", "bricks", "culled",
+              "levels", "aux", "PSNR dB", "ms/frame");
+  for (gpu::RenderMode mode : {gpu::RenderMode::DvrShaded, gpu::RenderMode::Lh}) {
+    for (const View& view : views) {
+      gpu::RenderParams p = base;
+      p.mode = mode;
+      p.camera = view.camera;
+      const auto make = [&](std::int64_t budget) {
+        auto gl = std::make_unique<gpu::GlRaycaster>(v, analysis.stats);
+        gl->setAtlasBudget(budget);
+        gl->setFrustumCulling(view.frustum);
+        gl->setTransferFunction(mode == gpu::RenderMode::Lh ? io::TransferFunction1D{} : tf);
+        if (mode == gpu::RenderMode::Lh) {
+          gl->setTransferFunction2D(tf2d);
+          gl->setLhVolume(lh);
+        }
+        return gl;
+      };
+      const gpu::Image reference = make(0)->render(p);
+      for (double mb : a.budgetsMb) {
+        auto gl = make(static_cast<std::int64_t>(mb * 1048576.0));
+        const gpu::Image img = gl->render(p);
+        const double ms = medianFrameMs(*gl, p, timing);
+        const auto& st = gl->atlas().stats();
+        const gpu::GpuMemoryStats m = gl->memoryStats();
+        const gpu::AuxTextureInfo& aux = gl->auxTexture();
+        char levels[32], auxText[32];
+        std::snprintf(levels, sizeof(levels), "%d..%d", st.finestLevel(), st.coarsestLevel());
+        if (aux.kind.empty()) std::snprintf(auxText, sizeof(auxText), "-");
+        else std::snprintf(auxText, sizeof(auxText), "%s L%d %.1fMB", aux.format.c_str(), aux.level, aux.bytes / 1048576.0);
+        std::printf("%-10s %-11s %7.0f %9.1f %8lld %6lld %7s %-14s %9.2f %9.1f\n", gpu::toString(mode), view.name, mb,
+                    m.total() / 1048576.0, static_cast<long long>(st.activeBricks), static_cast<long long>(st.culledBricks),
+                    levels, auxText, gpu::psnr(img, reference), ms);
+        std::fflush(stdout);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void addRenderBench(CLI::App& bench) {
+  {
+    auto scan = std::make_shared<cli::ScanArgs>();
+    auto render = std::make_shared<cli::RenderArgs>();
+    auto a = std::make_shared<BudgetBenchArgs>();
+    auto* cmd = bench.add_subcommand("render-budget",
+                                     "Image error (PSNR against the unbudgeted frame) and frame time against the GPU "
+                                     "budget, dvr-shaded and lh, whole and zoomed-in views");
+    cli::addScanOptions(*cmd, *scan);
+    cli::addRenderOptions(*cmd, *render);
+    cmd->add_option("--budgets-mb", a->budgetsMb, "GPU budgets, MiB (default 512 64 32 16 8 4)")->expected(1, 32);
+    cmd->add_option("--tf2d", a->tf2dPath, "lh: 2D transfer function (first x second LH value; default two Gaussians)");
+    cmd->add_option("--frames", a->frames, "Timed frames per row (default 3), after 1 warm-up frame")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([scan, render, a] { benchRenderBudget(*scan, *render, *a); });
+  }
   auto scan = std::make_shared<cli::ScanArgs>();
   auto render = std::make_shared<cli::RenderArgs>();
   auto a = std::make_shared<RenderBenchArgs>();
