@@ -330,7 +330,9 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std
     wantedKey[k] = 1;
   }
   std::sort(keys.begin(), keys.end());
-  if (!atlas_) allocate(static_cast<std::int64_t>(keys.size()));
+  // Room for every active brick, culled ones included, where the budget allows: orbiting then
+  // uploads each brick once and evicts none (culling saves the budget only when it is tight).
+  if (!atlas_) allocate(std::max<std::int64_t>(static_cast<std::int64_t>(keys.size()), stats_.activeBricks + stats_.culledBricks));
   std::vector<std::int64_t> missing;
   for (auto k : keys)
     if (slotOfKey_[k] < 0) missing.push_back(k);

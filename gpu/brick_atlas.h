@@ -29,7 +29,9 @@
 // ray, so no ray reads a culled brick's page-table entry; the test box of a brick is its cell
 // grown by the apron (kApron voxels, more than the half voxel by which the shader's position
 // clamp moves a sample at the scan's border, and the float rounding). A culled brick's page entry
-// stays mapped when the brick is still resident (as any cached brick), else it says empty.
+// stays mapped when the brick is still resident (as any cached brick), else it says empty. The
+// atlas is sized for every active brick, culled ones included, where the budget allows, so an
+// orbit uploads each brick once and evicts none; under a tight budget it holds what is in view.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -321,5 +321,30 @@ TEST_F(AtlasBudgetTest, AZoomedInViewShowsFinerLevelsAndOrbitingChoosesAgain) {
   }
 }
 
+// At an ample budget an orbit uploads every brick once: culled bricks are not uploaded until
+// they come into view, and none is evicted for them.
+TEST_F(AtlasBudgetTest, AnOrbitAtAnAmpleBudgetUploadsEachBrickOnce) {
+  const Scene& s = scene();
+  GlRaycaster gl(s.volume, s.stats, 16);
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  std::int64_t uploads = 0, firstView = 0, active = 0;
+  for (double azimuth = 35; azimuth < 395; azimuth += 40) {
+    RenderParams p = zoomed(RenderMode::Dvr, azimuth);
+    p.width = p.height = 32;
+    gl.render(p);
+    const auto& st = gl.atlas().stats();
+    uploads += st.uploadedBricks;
+    if (azimuth == 35) firstView = st.uploadedBricks;
+    active = st.activeBricks + st.culledBricks;
+    EXPECT_GT(st.culledBricks, 0) << azimuth;
+    EXPECT_EQ(st.residentBricks, std::min<std::int64_t>(uploads, active)) << azimuth;
+  }
+  std::printf("[ frustum ] orbit: %lld uploads for %lld active bricks (%lld in the first view)\n",
+              static_cast<long long>(uploads), static_cast<long long>(active), static_cast<long long>(firstView));
+  EXPECT_LT(firstView, active);
+  EXPECT_GT(uploads, firstView);
+  EXPECT_LE(uploads, active);
+}
+
 }  // namespace
 }  // namespace ctvdb::gpu
