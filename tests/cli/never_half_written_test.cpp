@@ -152,6 +152,30 @@ TEST(NeverHalfWritten, ConvertAndHistogramOnAFullDisk) {
   EXPECT_TRUE(temporaries(outDir.path()).empty());
 }
 
+// `ctvdb phantom` over an earlier scan of the same size (another seed and spacing), on a full
+// disk: exit 3 naming the .raw, and the earlier .mhd + .raw + truth stay whole, byte for byte.
+// The order of the pair's renames (io/metaimage_writer.h) is tested step by step in
+// tests/io/metaimage_writer_test.cpp.
+TEST(NeverHalfWritten, PhantomOnAFullDiskKeepsTheEarlierPair) {
+  TempDir dir;
+  const std::string mhd = makePhantom(dir, 32);
+  const std::string raw = dir.file("casting.raw"), truth = dir.file("casting_truth.json");
+  Snapshot before;
+  before.take({mhd, raw, truth});
+  const RunResult r = runWithFileLimit("phantom " + mhd + " --dims 32 32 32 --seed 5 --spacing 0.5",
+                                       static_cast<rlim_t>(sizeOf(raw) / 2));
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("error: " + raw), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  before.expectIntact("phantom");
+  EXPECT_TRUE(temporaries(dir.path()).empty());
+  // With room, the same command replaces all three.
+  ASSERT_EQ(runCtvdb("phantom " + mhd + " --dims 32 32 32 --seed 5 --spacing 0.5").exitCode, 0);
+  EXPECT_NE(readText(mhd).find("ElementSpacing = 0.5 0.5 0.5"), std::string::npos);
+  EXPECT_FALSE(readBytes(raw) == before.bytes[1]);
+  EXPECT_EQ(entries(dir.path()).size(), 3u);
+}
+
 // A real small file system: a 256 KiB tmpfs (needs CAP_SYS_ADMIN; skipped without it).
 TEST(NeverHalfWritten, PoresOnASmallTmpfs) {
   TempDir scanDir, mnt;

@@ -2,11 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <vector>
 
 #include "io/input_error.h"
+#include "io/metaimage_reader.h"
 #include "io/phantom.h"
 #include "tests/test_support.h"
 
@@ -52,6 +59,50 @@ io::PhantomOptions smallPhantom() {
   o.spacing = 0.5;
   return o;
 }
+
+// Another scan of exactly the same byte size: the reader's size check cannot tell a new .raw
+// under the old header from the right pair.
+io::PhantomOptions sameSizeOtherScan() {
+  io::PhantomOptions o = smallPhantom();
+  o.seed = 7;
+  o.spacing = 0.25;
+  return o;
+}
+
+struct Scan {
+  io::ScanInfo info;
+  std::vector<unsigned char> voxels;
+  bool operator==(const Scan& o) const {
+    return info.dims == o.info.dims && info.type == o.info.type && info.spacing == o.info.spacing &&
+           info.origin == o.info.origin && voxels == o.voxels;
+  }
+};
+
+Scan scanOf(io::SliceSource& source) {
+  Scan s{source.info(), std::vector<unsigned char>(static_cast<std::size_t>(source.info().totalBytes()))};
+  source.readSlices(0, s.info.dims[2], s.voxels.data());
+  return s;
+}
+
+Scan phantomScan(const io::PhantomOptions& o) {
+  io::PhantomSource source(o);
+  return scanOf(source);
+}
+
+Scan readScan(const std::string& mhd) { return scanOf(*io::openMetaImage(mhd)); }
+
+std::vector<std::string> namesIn(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Installs a step hook for one scope.
+struct StepHook {
+  StepHook(void (*hook)(const char*, void*), void* user) { io::setMetaImageStepHookForTesting(hook, user); }
+  ~StepHook() { io::setMetaImageStepHookForTesting(nullptr); }
+};
 
 }  // namespace
 
@@ -127,4 +178,154 @@ TEST(MetaImageWriter, ReplacesAnEarlierScan) {
   io::writeMetaImage(tmp.file("scan.mhd"), source);
   EXPECT_EQ(test::readBytes(tmp.file("scan.raw")).size(), 40u * 30u * 20u * 2u);
   EXPECT_EQ(entriesIn(tmp.path()), 2u);
+}
+
+// A crash at any step of a replacement: a copy of the folder taken after each step (what a
+// crash there leaves on disk) reads as the old scan or as the new one, whole, never a mix. The
+// two scans have the same size, so a new .raw under the old header would read without an error
+// (with the old order, .raw renamed before .mhd, the copy after "raw" is such a mix).
+TEST(MetaImageWriter, ACrashAtAnyStepLeavesTheOldScanOrTheNewOne) {
+  test::TempDir tmp, copies;
+  const std::string mhd = tmp.file("scan.mhd");
+  {
+    io::PhantomSource old(smallPhantom());
+    io::writeMetaImage(mhd, old);
+  }
+  const Scan oldScan = phantomScan(smallPhantom()), newScan = phantomScan(sameSizeOtherScan());
+  ASSERT_EQ(oldScan.voxels.size(), newScan.voxels.size());
+  ASSERT_FALSE(oldScan == newScan);
+  ASSERT_TRUE(readScan(mhd) == oldScan);
+
+  struct Recorder {
+    std::string from, to;
+    std::vector<std::string> steps;
+  } rec{tmp.path(), copies.path(), {}};
+  auto hook = [](const char* step, void* user) {
+    auto& r = *static_cast<Recorder*>(user);
+    const std::string dst = r.to + "/" + std::to_string(r.steps.size());
+    std::filesystem::create_directory(dst);
+    for (const auto& e : std::filesystem::directory_iterator(r.from))
+      std::filesystem::copy_file(e.path(), dst + "/" + e.path().filename().string());
+    r.steps.push_back(step);
+  };
+  {
+    StepHook installed(hook, &rec);
+    io::PhantomSource fresh(sameSizeOtherScan());
+    io::writeMetaImage(mhd, fresh);
+  }
+  EXPECT_EQ(rec.steps, (std::vector<std::string>{"backup", "redirect", "raw", "header", "cleanup"}));
+  for (std::size_t i = 0; i < rec.steps.size(); ++i) {
+    const Scan crashed = readScan(copies.path() + "/" + std::to_string(i) + "/scan.mhd");
+    // Before the header is renamed the folder holds the old scan; from then on the new one.
+    const bool committed = i >= 3;
+    EXPECT_TRUE(crashed == (committed ? newScan : oldScan)) << "a crash after step " << rec.steps[i];
+  }
+  EXPECT_TRUE(readScan(mhd) == newScan);
+  EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"scan.mhd", "scan.raw"}));
+}
+
+// A failure between the steps (the hook throws there): the old pair is back byte for byte and
+// no temporary file or backup is left.
+TEST(MetaImageWriter, AFailureBetweenTheRenamesRestoresTheOldPair) {
+  for (const char* failAt : {"backup", "redirect", "raw"}) {
+    test::TempDir tmp;
+    const std::string mhd = tmp.file("scan.mhd");
+    {
+      io::PhantomSource old(smallPhantom());
+      io::writeMetaImage(mhd, old);
+    }
+    const auto oldHeader = test::readBytes(mhd), oldRaw = test::readBytes(tmp.file("scan.raw"));
+    auto hook = [](const char* step, void* user) {
+      if (std::strcmp(step, static_cast<const char*>(user)) == 0) throw io::OutputError("scan.mhd", "simulated failure");
+    };
+    {
+      StepHook installed(hook, const_cast<char*>(failAt));
+      io::PhantomSource fresh(sameSizeOtherScan());
+      EXPECT_THROW(io::writeMetaImage(mhd, fresh), io::OutputError) << failAt;
+    }
+    EXPECT_TRUE(test::readBytes(mhd) == oldHeader) << failAt;
+    EXPECT_TRUE(test::readBytes(tmp.file("scan.raw")) == oldRaw) << failAt;
+    EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"scan.mhd", "scan.raw"})) << failAt;
+  }
+}
+
+// What a process killed between steps 2 and 4 leaves: the old header naming the backup (from a
+// process that is gone) and the new voxels already under scan.raw. It reads as the old scan, and
+// the next write removes the backup.
+TEST(MetaImageWriter, TheNextWriteRemovesTheBackupOfAKilledWriter) {
+  test::TempDir tmp;
+  const std::string mhd = tmp.file("scan.mhd");
+  {
+    io::PhantomSource old(smallPhantom());
+    io::writeMetaImage(mhd, old);
+  }
+  const std::string backup = ".scan.raw.prev-2147483646-0";  // no such process
+  std::filesystem::rename(tmp.file("scan.raw"), tmp.file(backup));
+  std::string header = test::readText(mhd);
+  header.replace(header.find("ElementDataFile = scan.raw"), std::string::npos, "ElementDataFile = " + backup + "\n");
+  test::writeText(mhd, header);
+  {
+    io::PhantomSource fresh(sameSizeOtherScan());
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(fresh.info().totalBytes()));
+    fresh.readSlices(0, 20, bytes.data());
+    test::writeBytes(tmp.file("scan.raw"), bytes.data(), bytes.size());
+  }
+  EXPECT_TRUE(readScan(mhd) == phantomScan(smallPhantom()));
+
+  io::PhantomSource again(sameSizeOtherScan());
+  io::writeMetaImage(mhd, again);
+  EXPECT_TRUE(readScan(mhd) == phantomScan(sameSizeOtherScan()));
+  EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"scan.mhd", "scan.raw"}));
+}
+
+// An old header that reads another data file needs no backup, and that file is left alone.
+TEST(MetaImageWriter, AnOldHeaderNamingAnotherFileIsReplacedAlone) {
+  test::TempDir tmp;
+  test::writeText(tmp.file("scan.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\n"
+                                        "ElementDataFile = other.raw\n");
+  test::writeText(tmp.file("other.raw"), "x");
+  ASSERT_EQ(readScan(tmp.file("scan.mhd")).voxels, std::vector<unsigned char>{'x'});
+  io::PhantomSource source(smallPhantom());
+  io::writeMetaImage(tmp.file("scan.mhd"), source);
+  EXPECT_TRUE(readScan(tmp.file("scan.mhd")) == phantomScan(smallPhantom()));
+  EXPECT_EQ(test::readText(tmp.file("other.raw")), "x");
+  EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"other.raw", "scan.mhd", "scan.raw"}));
+}
+
+// A full disk (RLIMIT_FSIZE in a child, SIGXFSZ ignored: writes fail with EFBIG) while the new
+// voxels are written: OutputError naming the .raw, the old pair byte for byte, no temporaries.
+TEST(MetaImageWriter, AFullDiskKeepsTheOldPair) {
+  test::TempDir tmp;
+  const std::string mhd = tmp.file("scan.mhd");
+  {
+    io::PhantomSource old(smallPhantom());
+    io::writeMetaImage(mhd, old);
+  }
+  const auto oldHeader = test::readBytes(mhd), oldRaw = test::readBytes(tmp.file("scan.raw"));
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{oldRaw.size() / 2, oldRaw.size() / 2};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      io::PhantomOptions o = sameSizeOtherScan();
+      o.threads = 1;  // no threads in a forked child
+      io::PhantomSource fresh(o);
+      io::writeMetaImage(mhd, fresh);
+    } catch (const io::OutputError& e) {
+      const std::string what = e.what();
+      const bool named = what.find("scan.raw") != std::string::npos && what.find("File too large") != std::string::npos;
+      ::_exit(named ? 3 : 4);
+    } catch (...) {
+      ::_exit(5);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "0: written anyway, 4: another message, 5: another exception";
+  EXPECT_TRUE(test::readBytes(mhd) == oldHeader);
+  EXPECT_TRUE(test::readBytes(tmp.file("scan.raw")) == oldRaw);
+  EXPECT_EQ(namesIn(tmp.path()), (std::vector<std::string>{"scan.mhd", "scan.raw"}));
 }
