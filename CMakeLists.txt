@@ -32,6 +32,16 @@ if(CTVDB_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=thread)
 endif()
+# The suppressions (tests/lsan.supp: leaks in Mesa/llvmpipe/EGL/fontconfig; tests/tsan.supp:
+# libtbb's and OpenVDB's uninstrumented internals) and default options are compiled into every
+# executable of a sanitizer build (tests/sanitizer_defaults.cpp.in), so ctest, a test binary run
+# by hand and the ctvdb the CLI tests start all use them, with no environment to set.
+if(CTVDB_SANITIZE_ADDRESS OR CTVDB_SANITIZE_THREAD)
+  file(READ ${PROJECT_SOURCE_DIR}/tests/lsan.supp CTVDB_LSAN_SUPPRESSIONS)
+  file(READ ${PROJECT_SOURCE_DIR}/tests/tsan.supp CTVDB_TSAN_SUPPRESSIONS)
+  configure_file(tests/sanitizer_defaults.cpp.in ${PROJECT_BINARY_DIR}/sanitizer_defaults.cpp @ONLY)
+  set(CTVDB_SANITIZER_DEFAULTS ${PROJECT_BINARY_DIR}/sanitizer_defaults.cpp)
+endif()
 if(CTVDB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CTVDB_FUZZ needs clang: CC=clang CXX=clang++ cmake -DCTVDB_FUZZ=ON ...")
@@ -154,4 +164,13 @@ if(CTVDB_BUILD_TESTS)
     CTVDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(ctvdb_cli_tests ctvdb)
   gtest_discover_tests(ctvdb_cli_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# Sanitizer builds: the suppressions and default options go into every executable (see above).
+if(CTVDB_SANITIZER_DEFAULTS)
+  foreach(exe ctvdb ctvdb_io_tests ctvdb_sparse_tests ctvdb_gpu_tests ctvdb_stability_tests ctvdb_ui_tests ctvdb_cli_tests)
+    if(TARGET ${exe})
+      target_sources(${exe} PRIVATE ${CTVDB_SANITIZER_DEFAULTS})
+    endif()
+  endforeach()
 endif()
