@@ -7,7 +7,8 @@
 #   BUDGET_1G=1024 BUDGET_8G=5120 bench/large_scan.sh build /var/tmp/ctvdb-large 1g
 #
 # The out-of-core steps run with --memory-budget-mb BUDGET_1G / BUDGET_8G (defaults 1024 and
-# 5120: well under the tree, about 1.1 GB and 8.8 GB).
+# 5120: well under the tree, about 1.1 GB and 8.8 GB); histogram-ooc-vdb-small runs again at
+# SMALL_BUDGET_MB (default 256): peak memory must follow the budget, not the file.
 #
 # STEPS="ingest histograms ..." runs only those (default: all, in the order below).
 # Writes DATA_DIR/results.tsv (size, step, seconds, peak MB, exit code) and each step's log.
@@ -24,7 +25,7 @@ mkdir -p "$DATA"
 RESULTS=$DATA/results.tsv
 [ -f "$RESULTS" ] || printf 'size\tstep\tseconds\tpeak_MB\texit\n' > "$RESULTS"
 
-STEPS=${STEPS:-phantom ingest histograms histogram-cli histogram-ooc-raw convert-vdb histogram-ooc-vdb pores-ooc-vdb pores-memory render}
+STEPS=${STEPS:-phantom ingest histograms histogram-cli histogram-ooc-raw convert-vdb histogram-ooc-vdb histogram-ooc-vdb-small pores-ooc-vdb pores-memory render}
 wanted() { [[ " $STEPS " == *" $1 "* ]]; }
 
 # step SIZE NAME COMMAND...: runs it under /usr/bin/time -v, appends a row to results.tsv.
@@ -74,6 +75,8 @@ for size in $SIZES; do
   # Out of core over the .vdb through OpenVDB's delayed loading.
   step "$size" histogram-ooc-vdb "$CTVDB" histogram "$p.vdb" --no-cache --memory-budget-mb "$BUDGET_MB" --out "${p}_vdb"
   same "$size" "out-of-core 2D histogram (.vdb)" "${p}_2d.csv" "${p}_vdb_2d.csv"
+  step "$size" histogram-ooc-vdb-small "$CTVDB" histogram "$p.vdb" --no-cache --memory-budget-mb "${SMALL_BUDGET_MB:-256}" --out "${p}_vdbs"
+  same "$size" "out-of-core 2D histogram (.vdb, small budget)" "${p}_2d.csv" "${p}_vdbs_2d.csv"
   # Pores with every export, out of core over the .vdb (the analysis comes from its cache).
   step "$size" pores-ooc-vdb "$CTVDB" pores "$p.vdb" --memory-budget-mb "$BUDGET_MB" \
     --vdb "${p}_pores.vdb" --csv "${p}_pores.csv" --json "${p}_pores.json"

@@ -186,7 +186,7 @@ std::string nonFiniteMessage(const io::ScanInfo& scan, std::int64_t count, std::
 template <typename SrcT, typename GridT>
 Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, double offset,
                    double scale, std::int64_t bz0, std::int64_t bz1, const SlabFn& onSlab,
-                   std::array<double, 3> nonFiniteValues = {0.0, 0.0, 0.0}) {
+                   std::array<double, 3> nonFiniteValues = {0.0, 0.0, 0.0}, bool report = true) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
@@ -262,14 +262,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   if (progress) progress->end();
   const std::uint64_t contentHash = whole ? hash.digest() : 0;
 
-  if (nonFinite > 0) {
-    const std::string what = nonFiniteMessage(scan, nonFinite, firstNonFinite);
-    if (options.nonFinite == IngestOptions::NonFinite::Refuse)
-      throw io::InputError(source.path(), what + " (--nonfinite zero|clamp repairs them)");
-    std::fprintf(stderr, "warning: %s: %s; repaired (%s)\n", source.path().c_str(), what.c_str(),
-                 options.nonFinite == IngestOptions::NonFinite::Zero ? "set to 0"
-                                                                     : "+Inf to the largest finite value, -Inf and NaN to the smallest");
-  }
+  if (nonFinite > 0 && report) reportNonFinite(source.path(), scan, options, nonFinite, firstNonFinite);
 
   auto impl = std::make_shared<Volume::Impl>();
   impl->grid = grid;
@@ -289,33 +282,24 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   return Volume(impl);
 }
 
-// The first pass of quantization: the value range of a float scan, refusing NaN and Inf.
-// refuse = false: the range of the finite values only (empty: {0, 0}).
-std::array<double, 2> floatRange(io::SliceSource& source, io::Interrupter* progress, bool refuse = true) {
-  const io::ScanInfo& scan = source.info();
-  io::validateScanInfo(source.path(), scan);
-  std::vector<float> slice(static_cast<std::size_t>(scan.sliceVoxels()));
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  std::int64_t bad = 0, first = -1;
-  if (progress) progress->start("Value range");
-  for (std::int64_t z = 0; z < scan.dims[2]; ++z) {
-    source.readSlices(z, 1, slice.data());
-    for (std::size_t i = 0; i < slice.size(); ++i) {
-      const double v = slice[i];
-      if (!std::isfinite(v)) {
-        if (bad++ == 0) first = z * scan.sliceVoxels() + static_cast<std::int64_t>(i);
-        continue;
-      }
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    if (progress && progress->wasInterrupted(io::percentOf(z + 1, scan.dims[2]))) throw io::Cancelled();
+// What a float scan's range gives: the quantization's offset and scale, and the values stored for
+// NaN, +Inf and -Inf when they are repaired.
+struct FloatParams {
+  double offset = 0.0, scale = 1.0;
+  std::array<double, 3> repair{0.0, 0.0, 0.0};  // NaN, +Inf, -Inf
+};
+
+FloatParams floatParams(const IngestOptions& options, const FloatRange& r) {
+  using NF = IngestOptions::NonFinite;
+  FloatParams p;
+  std::array<double, 2> range{r.lo, r.hi};
+  if (options.nonFinite == NF::Clamp) p.repair = {range[0], range[1], range[0]};
+  else if (options.nonFinite == NF::Zero && (range[0] > 0.0 || range[1] < 0.0)) range = {std::min(range[0], 0.0), std::max(range[1], 0.0)};  // zeros
+  if (options.quantize) {
+    p.scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
+    p.offset = -range[0] / p.scale;
   }
-  if (progress) progress->end();
-  if (bad > 0 && refuse)
-    throw io::InputError(source.path(), nonFiniteMessage(scan, bad, first) + " (--nonfinite zero|clamp repairs them)");
-  if (!(lo <= hi)) return {0.0, 0.0};
-  return {lo, hi};
+  return p;
 }
 
 }  // namespace
@@ -342,10 +326,50 @@ std::uint64_t ContentHash::digest() const { return XXH3_64bits_digest(static_cas
 
 double defaultBackground(io::VoxelType) { return 0.0; }
 
+void reportNonFinite(const std::string& path, const io::ScanInfo& scan, const IngestOptions& options,
+                     std::int64_t count, std::int64_t first) {
+  if (count <= 0) return;
+  const std::string what = nonFiniteMessage(scan, count, first);
+  if (options.nonFinite == IngestOptions::NonFinite::Refuse)
+    throw io::InputError(path, what + " (--nonfinite zero|clamp repairs them)");
+  std::fprintf(stderr, "warning: %s: %s; repaired (%s)\n", path.c_str(), what.c_str(),
+               options.nonFinite == IngestOptions::NonFinite::Zero ? "set to 0"
+                                                                   : "+Inf to the largest finite value, -Inf and NaN to the smallest");
+}
+
+FloatRange scanFloatRange(io::SliceSource& source, io::Interrupter* progress) {
+  const io::ScanInfo& scan = source.info();
+  io::validateScanInfo(source.path(), scan);
+  if (scan.type != io::VoxelType::Float32) throw io::InputError(source.path(), "not a float scan: no float range");
+  std::vector<float> slice(static_cast<std::size_t>(scan.sliceVoxels()));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  FloatRange r;
+  if (progress) progress->start("Value range");
+  for (std::int64_t z = 0; z < scan.dims[2]; ++z) {
+    source.readSlices(z, 1, slice.data());
+    for (std::size_t i = 0; i < slice.size(); ++i) {
+      const double v = slice[i];
+      if (!std::isfinite(v)) {
+        if (r.nonFinite++ == 0) r.firstNonFinite = z * scan.sliceVoxels() + static_cast<std::int64_t>(i);
+        continue;
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (progress && progress->wasInterrupted(io::percentOf(z + 1, scan.dims[2]))) throw io::Cancelled();
+  }
+  if (progress) progress->end();
+  if (lo <= hi) {
+    r.lo = lo;
+    r.hi = hi;
+  }
+  return r;
+}
+
 namespace {
 
 Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, std::int64_t bz0,
-                   std::int64_t bz1, const SlabFn& onSlab) {
+                   std::int64_t bz1, const SlabFn& onSlab, const FloatRange* known = nullptr) {
   initializeGrids();
   switch (source.info().type) {
     case io::VoxelType::UInt8:
@@ -358,21 +382,25 @@ Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::In
       using NF = IngestOptions::NonFinite;
       const bool wholeScan = bz0 == 0 && bz1 >= (source.info().dims[2] + 7) / 8;
       const bool headerOnly = bz1 <= bz0;  // no voxels: the grid type and transform only
-      if ((options.quantize || options.nonFinite == NF::Clamp) && !wholeScan && !headerOnly)
+      const bool needsRange = options.quantize || options.nonFinite == NF::Clamp;
+      if (needsRange && !wholeScan && !headerOnly && !known)
         throw io::InputError(source.path(), std::string(options.quantize ? "--quantize" : "--nonfinite clamp") +
                                                 " needs the whole scan's range: it cannot be read in chunks");
-      std::array<double, 3> repair{0.0, 0.0, 0.0};  // NaN, +Inf, -Inf
-      std::array<double, 2> range{0.0, 0.0};
-      if ((options.quantize || options.nonFinite == NF::Clamp) && !headerOnly) {
-        range = floatRange(source, progress, options.nonFinite == NF::Refuse);
-        if (options.nonFinite == NF::Clamp) repair = {range[0], range[1], range[0]};
-        else if (options.nonFinite == NF::Zero && (range[0] > 0.0 || range[1] < 0.0)) range = {std::min(range[0], 0.0), std::max(range[1], 0.0)};  // zeros
+      FloatParams p;
+      if (needsRange && known) {
+        p = floatParams(options, *known);
+      } else if (needsRange && !headerOnly) {
+        const FloatRange range = scanFloatRange(source, progress);
+        if (options.nonFinite == NF::Refuse)  // throws, with the whole scan's count
+          reportNonFinite(source.path(), source.info(), options, range.nonFinite, range.firstNonFinite);
+        p = floatParams(options, range);
       }
-      if (options.quantize) {
-        const double scale = range[1] > range[0] ? (range[1] - range[0]) / 65535.0 : 1.0;
-        return ingestTyped<float, UInt16Grid>(source, options, progress, -range[0] / scale, scale, bz0, bz1, onSlab, repair);
-      }
-      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, repair);
+      // With a known range the caller reports the repairs, once for the whole scan.
+      const bool report = !known;
+      if (options.quantize)
+        return ingestTyped<float, UInt16Grid>(source, options, progress, p.offset, p.scale, bz0, bz1, onSlab, p.repair,
+                                              report);
+      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, p.repair, report);
     }
   }
   throw io::InputError(source.path(), "unsupported voxel type");
@@ -387,6 +415,11 @@ Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interru
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
                     const SlabFn& onSlab, io::Interrupter* progress) {
   return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab);
+}
+
+Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
+                    const FloatRange& range, const SlabFn& onSlab, io::Interrupter* progress) {
+  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab, &range);
 }
 
 }  // namespace ctvdb::sparse

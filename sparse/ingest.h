@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "io/progress.h"
 #include "io/slice_source.h"
@@ -35,6 +36,27 @@ Volume ingest(io::SliceSource& source, const IngestOptions& options = {}, io::In
 using SlabFn = std::function<void(std::int64_t bz, const void* data, std::size_t bytes)>;
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
                     const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr);
+
+// A float scan's range over its finite voxels ({0, 0} when none is finite) and its NaN and Inf
+// voxels: their count and the first one's linear index (x fastest). Read slice by slice, one slice
+// in memory: the first pass of --quantize and --nonfinite clamp. Throws InputError for scans that
+// are not float32.
+struct FloatRange {
+  double lo = 0.0, hi = 0.0;
+  std::int64_t nonFinite = 0, firstNonFinite = -1;
+};
+FloatRange scanFloatRange(io::SliceSource& source, io::Interrupter* progress = nullptr);
+
+// What ingest does with `count` NaN or Inf voxels (none: nothing): with NonFinite::Refuse throws
+// InputError with their count and the first one's position; else prints the repair's warning.
+void reportNonFinite(const std::string& path, const io::ScanInfo& scan, const IngestOptions& options,
+                     std::int64_t count, std::int64_t first);
+
+// A window of a float scan with --quantize or --nonfinite clamp (any options, in fact), given the
+// whole scan's `range` from scanFloatRange: the same voxels as ingest stores for those slices. It
+// neither refuses nor reports NaN and Inf: the caller does, once (reportNonFinite).
+Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
+                    const FloatRange& range, const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr);
 
 // The content hash of a scan (Volume::info().contentHash): XXH3 over the dims, the type, the
 // options that change the voxels, then every slab's voxels as read, in z order.

@@ -47,19 +47,20 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
     if (!options.ingest.airBelow && !options.ingest.quantize) {
       try {
         chunks = vdbFileChunks(path);
-        from = ".vdb, read clipped to each window";
+        from = ".vdb, delayed loading";
       } catch (const io::InputError&) {
         chunks.reset();  // a foreign FloatGrid, or not readable: loadScan below says why
       }
     }
-  } else if (!(options.ingest.quantize)) {
+  } else {
     chunks = sourceChunks(path, options);  // reads the header only
     from = "streamed from the reader";
   }
   if (chunks) {
-    ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, 1);
+    ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, 1, chunks->openBytes());
     if (!plan.whole()) {
       out.note = planNote(from, plan, budgetBytes);
+      chunks->prepare(progress);  // a float scan's range, for --quantize and --nonfinite clamp
       out.chunks = std::move(chunks);
       out.plan = std::move(plan);
       return out;

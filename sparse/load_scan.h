@@ -22,12 +22,13 @@ Volume loadScan(const std::string& path, const LoadOptions& options = {}, io::In
 // A scan opened for preprocessing within a memory budget (bytes). A scan whose tree (at most every
 // block a leaf) and working tables would exceed the budget is worked on out of core, in chunks
 // planned by planChunks: a .vdb written by ctvdb over the delay-loaded file (vdbFileChunks), any
-// other scan straight from its reader (sourceChunks; not with --quantize). Anything else is
+// other scan straight from its reader (sourceChunks). Anything else is
 // loaded whole (loadScan) and worked on as one chunk. `note` says which, for the user.
 // A scan worked on in chunks straight from its reader, never as a whole tree: each window is
 // ingested from the reader (ingestSlices), the last few slabs kept so that overlapping halos are
 // not read twice. Every pass reads the file again. The first pass (leaf statistics) learns the
-// value range and the content hash (complete() turns true). Not with --quantize.
+// value range and the content hash (complete() turns true). A float scan with --quantize or
+// --nonfinite clamp first reads the whole scan once for its range (prepare, or the first window).
 std::unique_ptr<ScanChunks> sourceChunks(const std::string& path, const LoadOptions& options = {});
 
 struct OpenedScan {

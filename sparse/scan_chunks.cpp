@@ -1,10 +1,12 @@
 #include "sparse/scan_chunks.h"
 
 #include <openvdb/io/File.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 
 #include "io/input_error.h"
+#include "sparse/mapped_pages.h"
 #include "sparse/vdb_metadata.h"
 #include "sparse/volume_grid.h"
 
@@ -28,6 +30,48 @@ class MemoryChunks : public ScanChunks {
  private:
   Volume volume_;
 };
+
+// The window's copy of the master tree's nodes in block layers [lz0, lz1) (slices, leaf-aligned):
+// leaves (their buffers still out of core, so the master never loads them), 8^3 tiles and any
+// coarser tiles that reach into the window. `layers` gets the copied leaves by block layer.
+template <typename GridT>
+typename GridT::Ptr copyLayers(const GridT& master, int lz0, int lz1,
+                               std::vector<std::vector<typename GridT::TreeType::LeafNodeType*>>& layers) {
+  using TreeT = typename GridT::TreeType;
+  using LeafT = typename TreeT::LeafNodeType;
+  auto out = openvdb::gridPtrCast<GridT>(master.copyGridWithNewTree());
+  auto acc = out->getAccessor();
+  const auto overlaps = [&](const openvdb::Coord& origin, int dim) { return origin.z() < lz1 && origin.z() + dim > lz0; };
+  const auto& root = master.tree().root();
+  using N2 = typename TreeT::RootNodeType::ChildNodeType;
+  using N1 = typename N2::ChildNodeType;
+  for (auto t = root.cbeginValueOn(); t; ++t)
+    if (overlaps(t.getCoord(), N2::DIM)) acc.addTile(3, t.getCoord(), *t, true);
+  for (auto i2 = root.cbeginChildOn(); i2; ++i2) {
+    if (!overlaps(i2->origin(), N2::DIM)) continue;
+    for (auto t = i2->cbeginValueOn(); t; ++t)
+      if (overlaps(t.getCoord(), N1::DIM)) acc.addTile(2, t.getCoord(), *t, true);
+    for (auto i1 = i2->cbeginChildOn(); i1; ++i1) {
+      if (!overlaps(i1->origin(), N1::DIM)) continue;
+      for (auto t = i1->cbeginValueOn(); t; ++t)
+        if (overlaps(t.getCoord(), LeafT::DIM)) acc.addTile(1, t.getCoord(), *t, true);
+      for (auto leaf = i1->cbeginChildOn(); leaf; ++leaf) {
+        if (!overlaps(leaf->origin(), LeafT::DIM)) continue;
+        auto* copy = new LeafT(*leaf);  // out of core: copies where its voxels are in the file
+        acc.addLeaf(copy);
+        layers[static_cast<std::size_t>((leaf->origin().z() - lz0) / 8)].push_back(copy);
+      }
+    }
+  }
+  return out;
+}
+
+// Below this many bytes of leaves loaded, the mapped pages are not released yet.
+constexpr std::int64_t kReleaseEveryBytes = std::int64_t{32} << 20;
+// The master tree's memory per leaf, its voxels out of core (measured: see openBytes).
+constexpr std::int64_t kTopologyBytesPerBlock = 192;
+
+std::int64_t blocksOf(const VolumeInfo& info) { return layerCount(info) * blocksPerLayer(info); }
 
 class VdbFileChunks : public ScanChunks {
  public:
@@ -54,44 +98,77 @@ class VdbFileChunks : public ScanChunks {
   }
   const Volume& header() const override { return header_; }
   bool inMemory() const override { return false; }
+  std::int64_t openBytes() const override {
+    // Per block at most (every block a leaf): the out-of-core leaf node (96 bytes and its
+    // allocation), its file position record (64) and its slot in the internal nodes (8); plus
+    // the pages between releases (one batch of leaves, or ~20 ms of the topology read).
+    const std::int64_t blocks = blocksOf(header_.info());
+    return blocks * kTopologyBytesPerBlock + std::min(2 * kReleaseEveryBytes, blocks * windowBytesPerBlock(header_.info()));
+  }
 
   Volume window(std::int64_t z0, std::int64_t z1) override {
     const auto& dims = header_.scan().dims;
     z0 = std::clamp<std::int64_t>(z0, 0, dims[2]);
     z1 = std::clamp<std::int64_t>(z1, z0, dims[2]);
-    // Whole leaves: the clip box is leaf-aligned in z and covers x and y, so every leaf is
-    // either inside (delay-loaded) or outside (skipped), never clipped voxel by voxel.
-    const std::int64_t lz0 = z0 / 8 * 8, lz1 = std::max<std::int64_t>(lz0 + 1, (z1 + 7) / 8 * 8);
-    const auto& xf = header_.impl().grid->transform();
-    // World coordinates of voxel centres, well inside the integer cells, for any rounding rule.
-    const openvdb::Vec3d lo = xf.indexToWorld(openvdb::Vec3d(-8.0, -8.0, static_cast<double>(lz0)));
-    const openvdb::Vec3d hi = xf.indexToWorld(
-        openvdb::Vec3d(static_cast<double>(dims[0] + 8), static_cast<double>(dims[1] + 8), static_cast<double>(lz1 - 1)));
-    const openvdb::BBoxd box(openvdb::Vec3d(std::min(lo[0], hi[0]), std::min(lo[1], hi[1]), std::min(lo[2], hi[2])),
-                             openvdb::Vec3d(std::max(lo[0], hi[0]), std::max(lo[1], hi[1]), std::max(lo[2], hi[2])));
-    openvdb::GridBase::Ptr grid;
+    const int lz0 = static_cast<int>(z0 / 8 * 8), lz1 = static_cast<int>(std::max<std::int64_t>(lz0 + 8, (z1 + 7) / 8 * 8));
     try {
-      // Read through a plain stream, not a mapping: a clipped read walks the whole file (the
-      // topology, then every leaf's buffer, skipped or read), and through a mapping every page
-      // it passes would count in resident memory, the whole file by the last window. So each
-      // window holds only its own leaves.
-      openvdb::io::File file(path_);
-      file.open(false);
-      grid = file.readGrid("density", box);
-      file.close();
+      if (!master_.impl().grid) readTopology();
+      auto impl = std::make_shared<Volume::Impl>();
+      impl->info = header_.info();
+      impl->grid = visitGrid(master_, [&](const auto& grid) -> openvdb::GridBase::Ptr {
+        using GridT = std::decay_t<decltype(grid)>;
+        using LeafT = typename GridT::TreeType::LeafNodeType;
+        std::vector<std::vector<LeafT*>> layers(static_cast<std::size_t>((lz1 - lz0) / 8));
+        auto out = copyLayers(grid, lz0, lz1, layers);
+        // Load the window's leaves now, in parallel, a few layers at a time, and give back the
+        // file's pages that each batch touched: resident memory holds the window, not the file.
+        std::int64_t pending = 0;
+        for (const auto& layer : layers) {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, layer.size(), 64), [&](const auto& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) layer[i]->buffer().data();
+          });
+          pending += static_cast<std::int64_t>(layer.size() * sizeof(typename LeafT::ValueType) * LeafT::SIZE);
+          if (pending >= kReleaseEveryBytes) {
+            releaseMappedPages(path_);
+            pending = 0;
+          }
+        }
+        if (pending > 0) releaseMappedPages(path_);
+        return out;
+      });
+      return Volume(impl);
+    } catch (const io::InputError&) {
+      throw;
     } catch (const std::exception& e) {
       throw io::InputError(path_, std::string("cannot read slices ") + std::to_string(z0) + ".." +
                                       std::to_string(z1 - 1) + ": " + e.what());
     }
-    auto impl = std::make_shared<Volume::Impl>();
-    impl->grid = grid;
-    impl->info = header_.info();
-    return Volume(impl);
   }
 
  private:
+  // The grid with delayed loading: its topology in memory, every leaf's voxels left in the file
+  // (a leaf is loaded when touched). OpenVDB reads the file through a mapping and passes every
+  // page on the way (each leaf's header before its buffer), so a thread gives the pages back
+  // while it reads; otherwise the whole file would count as resident.
+  void readTopology() {
+    openvdb::io::File file(path_);
+    file.setCopyMaxBytes(0);  // map the file itself, never a private copy in the temp folder
+    file.open(true);
+    openvdb::GridBase::Ptr grid;
+    {
+      MappedPageReleaser releaser(path_, 20);
+      grid = file.readGrid("density");
+    }
+    file.close();
+    auto impl = std::make_shared<Volume::Impl>();
+    impl->grid = grid;
+    impl->info = header_.info();
+    master_ = Volume(impl);
+  }
+
   std::string path_;
   Volume header_;
+  Volume master_;  // empty until the first window
 };
 
 ChunkPlan planOf(const VolumeInfo& info, std::int64_t layers, std::int64_t haloLayers) {
@@ -114,15 +191,16 @@ std::int64_t windowBytesPerBlock(const VolumeInfo& info) {
 
 std::int64_t scanBytesPerBlock() {
   // Leaf statistics (12 + 8 while computed), the feature-size block regions while they are
-  // built (~200 with their small allocations) and its tables, the pores' per-block lists, and
-  // the whole file's topology that a clipped read of a .vdb walks before it clips (~110).
-  return 384;
+  // built (~200 with their small allocations) and its tables, the pores' per-block lists.
+  return 288;
 }
 
-ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers) {
+ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers,
+                     std::int64_t openBytes) {
   const std::int64_t n = layerCount(info), perLayer = blocksPerLayer(info);
   // Plus the reader's slabs: ingest's two and the four a streamed source keeps for halos.
-  const std::int64_t fixed = n * perLayer * scanBytesPerBlock() + 6 * perLayer * 512 * storedBytes(info.storage);
+  const std::int64_t fixed =
+      n * perLayer * scanBytesPerBlock() + 6 * perLayer * 512 * storedBytes(info.storage) + openBytes;
   const std::int64_t layerBytes = perLayer * windowBytesPerBlock(info);
   const std::int64_t room = budgetBytes - fixed;
   const std::int64_t windowLayers = layerBytes > 0 ? room / layerBytes : n;

@@ -2,9 +2,11 @@
 // layers), each read with a halo of neighbouring layers, so that the tree never has to be in
 // memory at once. A ScanChunks hands out a Volume that holds (at least) the slices a chunk needs:
 //   - memoryChunks: the scan is in memory; every window is the whole Volume (no copy);
-//   - vdbFileChunks: a .vdb written by ctvdb: each window is the grid read clipped to its slices
-//     (File::readGrid with a bbox, a plain stream: a mapping would count every page the read
-//     passes), so only the window's leaves are read, and freed with the window.
+//   - vdbFileChunks: a .vdb written by ctvdb, opened once with OpenVDB's delayed loading: the
+//     grid's topology is read once (every leaf's voxels stay in the file), and each window copies
+//     its slices' leaves and loads them, so only the window's voxels are read, and freed with the
+//     window. The file's mapped pages that a read touches are given back as it goes
+//     (sparse/mapped_pages.h), so resident memory holds the topology and one window.
 // Algorithms that take a ScanChunks and a ChunkPlan (leaf statistics, histograms, feature size,
 // pores) give the same result, bit for bit, as one whole pass: each block is computed from its
 // own voxels and a halo wide enough for its stencil, and results merge in block order.
@@ -35,8 +37,10 @@ struct ChunkPlan {
 std::int64_t windowBytesPerBlock(const VolumeInfo& info);
 std::int64_t scanBytesPerBlock();
 
-// Chunks as thick as the budget allows, given `haloLayers` layers of halo on each side.
-ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers = 1);
+// Chunks as thick as the budget allows, given `haloLayers` layers of halo on each side, after
+// `openBytes` that the source keeps while it is open (ScanChunks::openBytes).
+ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers = 1,
+                     std::int64_t openBytes = 0);
 // One chunk over the whole scan.
 ChunkPlan wholeScanPlan(const VolumeInfo& info);
 // Chunks of exactly `layers` block layers (tests).
@@ -54,11 +58,18 @@ class ScanChunks {
   // False while the header's value range and content hash are not known yet: a scan read
   // straight from its reader learns them in its first pass over every slab (leaf statistics).
   virtual bool complete() const { return true; }
+  // Work a source must do before its first window, with progress and cancel: the first pass of a
+  // float scan read with --quantize or --nonfinite clamp (its range). window() does it if not done.
+  virtual void prepare(io::Interrupter* /*progress*/) {}
+  // The memory this source keeps while it is open, whatever the window: a .vdb's topology (the
+  // master tree of out-of-core leaves) and the mapped pages a read touches between releases.
+  virtual std::int64_t openBytes() const { return 0; }
 };
 
 std::unique_ptr<ScanChunks> memoryChunks(const Volume& volume);
 // Throws io::InputError when the file is not readable or not one of ctvdb's own .vdb files
-// (a foreign FloatGrid has no recorded dims; load it whole with loadScan instead).
+// (a foreign FloatGrid has no recorded dims; load it whole with loadScan instead). Reads the
+// header only; the topology is read with the first window.
 std::unique_ptr<ScanChunks> vdbFileChunks(const std::string& path);
 
 // The window of chunk c with `haloLayers` block layers of halo on each side, in slices.

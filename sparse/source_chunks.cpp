@@ -3,6 +3,7 @@
 #include <cstring>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "io/input_error.h"
@@ -20,6 +21,7 @@ class SlabCacheSource : public io::SliceSource {
  public:
   SlabCacheSource(io::SliceSourcePtr source, std::size_t keep) : source_(std::move(source)), keep_(keep) {}
   const io::ScanInfo& info() const override { return source_->info(); }
+  io::SliceSource& uncached() { return *source_; }
   const std::string& path() const override { return source_->path(); }
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
     const std::size_t bytes = static_cast<std::size_t>(count * info().sliceBytes());
@@ -49,8 +51,8 @@ class SourceChunks : public ScanChunks {
  public:
   SourceChunks(const std::string& path, const LoadOptions& options)
       : options_(options.ingest), source_(io::openScan(path, options.raw), 4), hash_(source_.info(), options_) {
-    if (options_.quantize && source_.info().type == io::VoxelType::Float32)
-      throw io::InputError(path, "--quantize needs the whole scan's range: it cannot be read in chunks");
+    needsRange_ = source_.info().type == io::VoxelType::Float32 &&
+                  (options_.quantize || options_.nonFinite == IngestOptions::NonFinite::Clamp);
     header_ = ingestSlices(source_, options_, 0, 0);  // no voxels: the types, the transform
     VolumeInfo& info = header_.impl().info;
     info.sourcePath = path;
@@ -64,21 +66,42 @@ class SourceChunks : public ScanChunks {
   bool inMemory() const override { return false; }
   bool complete() const override { return hashed_ == layers_; }
 
+  // A float scan with --quantize or --nonfinite clamp: a first pass over the reader, one slice in
+  // memory, learns the range of the finite voxels (the quantization's step, the clamp's values)
+  // and the NaN and Inf voxels, refused or reported here once for the whole scan.
+  void prepare(io::Interrupter* progress) override {
+    if (!needsRange_ || range_) return;
+    const FloatRange range = scanFloatRange(source_.uncached(), progress);
+    reportNonFinite(source_.path(), source_.info(), options_, range.nonFinite, range.firstNonFinite);
+    range_ = range;
+    Volume header = ingestSlices(source_, options_, 0, 0, *range_);  // the offset and scale
+    header.impl().info.sourcePath = header_.info().sourcePath;
+    header.impl().info.sourceFormat = header_.info().sourceFormat;
+    header.impl().info.minValue = header_.info().minValue;
+    header.impl().info.maxValue = header_.info().maxValue;
+    header_ = header;
+  }
+
   Volume window(std::int64_t z0, std::int64_t z1) override {
+    prepare(nullptr);
     const auto& dims = header_.scan().dims;
     z0 = std::clamp<std::int64_t>(z0, 0, dims[2]);
     z1 = std::clamp<std::int64_t>(z1, z0, dims[2]);
     const bool learning = !complete();
-    Volume w = ingestSlices(source_, options_, z0, z1, [&](std::int64_t bz, const void* data, std::size_t bytes) {
+    const SlabFn hashSlab = [&](std::int64_t bz, const void* data, std::size_t bytes) {
       if (bz == hashed_ && hashed_ < layers_) {  // every slab once, in z order
         hash_.update(data, bytes);
         ++hashed_;
       }
-    });
+    };
+    Volume w = range_ ? ingestSlices(source_, options_, z0, z1, *range_, hashSlab)
+                      : ingestSlices(source_, options_, z0, z1, hashSlab);
     VolumeInfo& header = header_.impl().info;
     if (learning) {
       header.minValue = std::min(header.minValue, w.info().minValue);
       header.maxValue = std::max(header.maxValue, w.info().maxValue);
+      if (w.info().quantizationError)  // the largest over the scan, as ingest records it
+        header.quantizationError = std::max(header.quantizationError.value_or(0.0), *w.info().quantizationError);
       if (complete()) header.contentHash = hash_.digest();
     }
     // The window carries the scan's info (its range, once known), not its own slices'.
@@ -93,6 +116,8 @@ class SourceChunks : public ScanChunks {
 
  private:
   IngestOptions options_;
+  bool needsRange_ = false;
+  std::optional<FloatRange> range_;
   SlabCacheSource source_;
   ContentHash hash_;
   Volume header_;

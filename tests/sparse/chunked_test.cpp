@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "io/input_error.h"
 #include "io/phantom.h"
 #include "sparse/feature_size.h"
 #include "sparse/histogram.h"
@@ -157,7 +161,7 @@ TEST(Chunked, PlanKeepsWindowsWithinTheBudget) {
     EXPECT_EQ(next, 125);
   }
   EXPECT_TRUE(sparse::planChunks(info, std::int64_t{64} << 30, 1).whole());
-  const sparse::ChunkPlan tiny = sparse::planChunks(info, std::int64_t{3200} << 20, 1);
+  const sparse::ChunkPlan tiny = sparse::planChunks(info, std::int64_t{2800} << 20, 1);
   EXPECT_FALSE(tiny.fits);
   EXPECT_EQ(tiny.blockLayers, 1);
 }
@@ -245,4 +249,119 @@ TEST(Chunked, SourceChunksStreamedFromTheReaderEqualOneWholePass) {
   expectSame(whole, run(*source, plan, dir.file("chunked.csv")));
   // A window holds only its slices.
   EXPECT_LT(source->window(40, 48).leafCount() * 4, volume.leafCount());
+}
+
+namespace {
+
+// A float32 raw scan (dims in the name) of a smooth field with a few NaN, +Inf and -Inf voxels
+// (none when `clean`), spread over several block layers.
+std::string writeFloatScan(const test::TempDir& dir, bool clean) {
+  const int nx = 40, ny = 36, nz = 50;
+  std::vector<float> v(static_cast<std::size_t>(nx) * ny * nz);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        v[(static_cast<std::size_t>(z) * ny + y) * nx + x] =
+            std::sin(0.21f * x) * std::cos(0.13f * y) * 900.0f + 17.5f * z - 300.0f;
+  if (!clean) {
+    const float inf = std::numeric_limits<float>::infinity();
+    v[(static_cast<std::size_t>(9) * ny + 5) * nx + 3] = std::numeric_limits<float>::quiet_NaN();
+    v[(static_cast<std::size_t>(23) * ny + 30) * nx + 39] = inf;
+    v[(static_cast<std::size_t>(41) * ny + 0) * nx + 20] = -inf;
+    v[(static_cast<std::size_t>(49) * ny + 35) * nx + 0] = inf;
+  }
+  const std::string path = dir.file(clean ? "clean_40x36x50_float32.raw" : "f_40x36x50_float32.raw");
+  test::writeBytes(path, v.data(), v.size() * sizeof(float));
+  return path;
+}
+
+// Every voxel of the window's own slices [z0, z1) equals the whole scan's.
+std::int64_t voxelMismatches(const sparse::Volume& window, const sparse::Volume& whole, std::int64_t z0, std::int64_t z1) {
+  const auto& d = whole.scan().dims;
+  std::int64_t bad = 0;
+  for (std::int64_t z = z0; z < z1; ++z)
+    for (std::int64_t y = 0; y < d[1]; ++y)
+      for (std::int64_t x = 0; x < d[0]; ++x)
+        if (window.value(x, y, z) != whole.value(x, y, z)) ++bad;
+  return bad;
+}
+
+}  // namespace
+
+TEST(Chunked, SourceChunksQuantizeAndClampFloatScansOutOfCoreEqualOneWholePass) {
+  test::TempDir dir;
+  using NF = sparse::IngestOptions::NonFinite;
+  const std::string dirty = writeFloatScan(dir, false), clean = writeFloatScan(dir, true);
+  struct Case {
+    std::string path;
+    bool quantize;
+    NF nonFinite;
+  };
+  for (const Case& c : {Case{dirty, true, NF::Clamp}, Case{dirty, true, NF::Zero}, Case{dirty, false, NF::Clamp},
+                        Case{clean, true, NF::Refuse}}) {
+    SCOPED_TRACE(c.path + (c.quantize ? " quantize" : "") + " nonfinite " + std::to_string(static_cast<int>(c.nonFinite)));
+    sparse::LoadOptions options;
+    options.ingest.quantize = c.quantize;
+    options.ingest.nonFinite = c.nonFinite;
+    const sparse::Volume whole = sparse::loadScan(c.path, options);
+    const sparse::ScanAnalysis wholeAnalysis = sparse::analyzeScan(whole, sparse::ScanCache(false));
+
+    auto source = sparse::sourceChunks(c.path, options);
+    const sparse::ChunkPlan plan = sparse::fixedChunkPlan(source->header().info(), 1);
+    ASSERT_EQ(plan.chunks.size(), 7u);
+    const sparse::ScanAnalysis analysis = sparse::analyzeScan(*source, plan, sparse::ScanCache(false));
+    const sparse::VolumeInfo& h = source->header().info();
+    EXPECT_TRUE(source->complete());
+    EXPECT_EQ(h.storage, whole.info().storage);
+    EXPECT_EQ(h.offset, whole.info().offset);
+    EXPECT_EQ(h.scale, whole.info().scale);
+    EXPECT_EQ(h.quantizationError, whole.info().quantizationError);
+    EXPECT_EQ(h.minValue, whole.info().minValue);
+    EXPECT_EQ(h.maxValue, whole.info().maxValue);
+    EXPECT_EQ(h.contentHash, whole.info().contentHash);
+    EXPECT_TRUE(analysis.stats == wholeAnalysis.stats);
+    EXPECT_TRUE(analysis.histograms == wholeAnalysis.histograms);
+    for (const auto& chunk : plan.chunks) {
+      const auto w = sparse::chunkWindow(h, chunk, 1);
+      const std::int64_t z0 = chunk[0] * 8, z1 = std::min<std::int64_t>(chunk[1] * 8, 50);
+      EXPECT_EQ(voxelMismatches(source->window(w[0], w[1]), whole, z0, z1), 0) << "slices " << z0 << ".." << z1;
+    }
+  }
+  // Refused: the first pass counts the whole scan's NaN and Inf, as the whole read does.
+  sparse::LoadOptions refuse;
+  refuse.ingest.quantize = true;
+  std::string expected, got;
+  try {
+    sparse::loadScan(dirty, refuse);
+  } catch (const io::InputError& e) {
+    expected = e.what();
+  }
+  try {
+    sparse::sourceChunks(dirty, refuse)->window(0, 8);
+  } catch (const io::InputError& e) {
+    got = e.what();
+  }
+  EXPECT_NE(expected.find("4 voxels are NaN or Inf; the first is at (3, 5, 9)"), std::string::npos) << expected;
+  EXPECT_EQ(got, expected);
+}
+
+TEST(Chunked, VdbFileChunksWindowsAreLoadedAndRestartFromTheTop) {
+  test::TempDir dir;
+  const sparse::Volume volume = phantomVolume();
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(volume, vdb, false);
+  auto file = sparse::vdbFileChunks(vdb);
+  EXPECT_GT(file->openBytes(), 0);
+  // Two passes in z order, then a window out of order: each holds its slices' voxels.
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::int64_t z = 0; z < 100; z += 24) {
+      const sparse::Volume w = file->window(std::max<std::int64_t>(0, z - 8), std::min<std::int64_t>(100, z + 32));
+      EXPECT_EQ(voxelMismatches(w, volume, z, std::min<std::int64_t>(100, z + 24)), 0) << "pass " << pass << " z " << z;
+    }
+  EXPECT_EQ(voxelMismatches(file->window(40, 56), volume, 40, 56), 0);
+  // The planner counts what the open file keeps.
+  const sparse::VolumeInfo& info = file->header().info();
+  const std::int64_t budget = 13 * 12 * 11 * (sparse::scanBytesPerBlock() + 2 * sparse::windowBytesPerBlock(info));
+  EXPECT_GT(sparse::planChunks(info, budget, 1, file->openBytes()).chunks.size(),
+            sparse::planChunks(info, budget, 1, 0).chunks.size());
 }
