@@ -149,17 +149,17 @@ class VdbFileChunks : public ScanChunks {
   // The grid with delayed loading: its topology in memory, every leaf's voxels left in the file
   // (a leaf is loaded when touched). OpenVDB reads the file through a mapping and passes every
   // page on the way (each leaf's header before its buffer), so a thread gives the pages back
-  // while it reads; otherwise the whole file would count as resident.
+  // while it reads, and after, every 20 ms; otherwise the whole file would count as resident.
   void readTopology() {
     openvdb::io::File file(path_);
     file.setCopyMaxBytes(0);  // map the file itself, never a private copy in the temp folder
     file.open(true);
-    openvdb::GridBase::Ptr grid;
-    {
-      MappedPageReleaser releaser(path_, 20);
-      grid = file.readGrid("density");
-    }
+    // Kept while the file is open: whatever touches the mapping (the topology read, loads)
+    // gives the pages back within an interval.
+    releaser_ = std::make_unique<MappedPageReleaser>(path_, 20);
+    openvdb::GridBase::Ptr grid = file.readGrid("density");
     file.close();
+    releaseMappedPages(path_);
     auto impl = std::make_shared<Volume::Impl>();
     impl->grid = grid;
     impl->info = header_.info();
@@ -169,6 +169,7 @@ class VdbFileChunks : public ScanChunks {
   std::string path_;
   Volume header_;
   Volume master_;  // empty until the first window
+  std::unique_ptr<MappedPageReleaser> releaser_;
 };
 
 ChunkPlan planOf(const VolumeInfo& info, std::int64_t layers, std::int64_t haloLayers) {
