@@ -1,4 +1,5 @@
 #include "sparse/vdb_file.h"
+#include "sparse/mapped_pages.h"
 
 #include <openvdb/io/File.h>
 
@@ -94,7 +95,9 @@ Volume readVolumeVdb(const std::string& path) {
   openvdb::GridBase::Ptr grid;
   try {
     openvdb::io::File file(path);
-    // Delayed loading: the file is memory-mapped and a leaf's voxels are read when first touched.
+    // Delayed loading: the file is memory-mapped and a leaf's voxels are read when first touched
+    // (never a private copy in the temp folder).
+    file.setCopyMaxBytes(0);
     file.open(true);
     if (file.hasGrid("density")) {
       grid = file.readGrid("density");
@@ -116,6 +119,10 @@ Volume readVolumeVdb(const std::string& path) {
   }
 
   auto impl = std::make_shared<Volume::Impl>();
+  // The touched pages of the mapping would count in the resident set on top of the leaves loaded
+  // from them (an 8 GB scan's render peaked at 19 GB): give them back while the tree lives.
+  releaseMappedPages(path);
+  impl->keepAlive = std::make_shared<MappedPageReleaser>(path, 50);
   VolumeInfo& info = impl->info;
   if (readVolumeInfo(*grid, path, &info)) {
     impl->grid = grid;

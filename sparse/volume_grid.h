@@ -1,5 +1,6 @@
 // The grid behind a Volume, for sparse/ and gpu/ algorithms.
 #pragma once
+#include <memory>
 #include <stdexcept>
 
 #include "sparse/grid_types.h"
@@ -10,6 +11,9 @@ namespace ctvdb::sparse {
 struct Volume::Impl {
   openvdb::GridBase::Ptr grid;
   VolumeInfo info;
+  // Whatever must live as long as the grid's delay-loaded leaves (readVolumeVdb: the thread that
+  // gives the mapped file's touched pages back); empty for most volumes.
+  std::shared_ptr<void> keepAlive;
 };
 
 // Calls f(grid) with the typed grid (UInt8Grid, UInt16Grid or FloatGrid) and returns its result.
