@@ -5,11 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include "sparse/block_table.h"
 #include "sparse/ingest.h"
+#include "sparse/scan_chunks.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -24,13 +28,23 @@ io::VoxelType voxelType(StorageType s) {
   return io::VoxelType::UInt16;
 }
 
-// The coarse level as a stream of slices, computed from the finer level's block table.
+// The fine voxels a coarse slab needs: a Volume that holds at least fine slices [z0, z1) of the
+// finer level (the whole finer level, or a window of a scan worked on in chunks), and the slices
+// [z0, end) it holds, end >= z1.
+struct FineWindow {
+  Volume volume;
+  std::int64_t end = 0;
+};
+using FineWindowFn = std::function<FineWindow(std::int64_t z0, std::int64_t z1)>;
+
+// The coarse level as a stream of slices, computed from the finer level's block table. ingest
+// reads the slices in z order, one call at a time, so a window serves the slabs it covers.
 template <typename TreeT>
 class DownsampleSource final : public io::SliceSource {
  public:
   using ValueT = typename TreeT::ValueType;
-  DownsampleSource(const Volume& finer, const TreeT& tree)
-      : table_(tree, finer.scan().dims), fine_(finer.scan().dims), name_(finer.info().sourcePath + " (level)") {
+  DownsampleSource(const Volume& finer, FineWindowFn fetch)
+      : fetch_(std::move(fetch)), fine_(finer.scan().dims), storage_(finer.info().storage), name_(finer.info().sourcePath + " (level)") {
     const io::ScanInfo& s = finer.scan();
     info_ = s;
     info_.type = voxelType(finer.info().storage);
@@ -43,8 +57,20 @@ class DownsampleSource final : public io::SliceSource {
   const io::ScanInfo& info() const override { return info_; }
   const std::string& path() const override { return name_; }
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
+    const std::int64_t f0 = 2 * z0, f1 = std::min(2 * (z0 + count), fine_[2]);
+    if (!table_ || f0 < have_[0] || f1 > have_[1]) {
+      table_.reset();
+      window_ = Volume();  // at most one window in memory
+      FineWindow w = fetch_(f0, f1);
+      window_ = std::move(w.volume);
+      have_ = {f0, std::max(f1, w.end)};
+      if (window_.scan().dims != fine_ || window_.info().storage != storage_)
+        throw std::logic_error("a window of the finer level does not match it");
+      table_ = std::make_unique<BlockTable<TreeT>>(static_cast<const openvdb::Grid<TreeT>&>(*window_.impl().grid).tree(), fine_);
+    }
     auto* out = static_cast<ValueT*>(dst);
     const auto& d = info_.dims;
+    const BlockTable<TreeT>& table = *table_;
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, count * d[1]), [&](const auto& r) {
       for (std::int64_t row = r.begin(); row != r.end(); ++row) {
         const std::int64_t z = z0 + row / d[1], y = row % d[1];
@@ -54,7 +80,7 @@ class DownsampleSource final : public io::SliceSource {
           for (std::int64_t fz = 2 * z; fz < std::min(2 * z + 2, fine_[2]); ++fz)
             for (std::int64_t fy = 2 * y; fy < std::min(2 * y + 2, fine_[1]); ++fy)
               for (std::int64_t fx = 2 * x; fx < std::min(2 * x + 2, fine_[0]); ++fx) {
-                sum += static_cast<double>(BlockTable<TreeT>::voxel(table_.at(fx >> 3, fy >> 3, fz >> 3), int(fx & 7),
+                sum += static_cast<double>(BlockTable<TreeT>::voxel(table.at(fx >> 3, fy >> 3, fz >> 3), int(fx & 7),
                                                                     int(fy & 7), int(fz & 7)));
                 ++n;
               }
@@ -67,10 +93,13 @@ class DownsampleSource final : public io::SliceSource {
       }
     });
   }
-
  private:
-  BlockTable<TreeT> table_;
+  FineWindowFn fetch_;
   std::array<std::int64_t, 3> fine_;
+  StorageType storage_;
+  Volume window_;
+  std::unique_ptr<BlockTable<TreeT>> table_;
+  std::array<std::int64_t, 2> have_{0, 0};
   io::ScanInfo info_;
   std::string name_;
 };
@@ -98,10 +127,37 @@ std::vector<LodLevelInfo> lodLevels(const std::array<std::int64_t, 3>& dims, int
   }
 }
 
+int coarserLevelCount(const std::array<std::int64_t, 3>& dims, int brickVoxels) {
+  return static_cast<int>(lodLevels(dims, brickVoxels).size()) - 1;
+}
+
 Volume buildLodLevel(const Volume& finer, io::Interrupter* progress) {
   return visitGrid(finer, [&](const auto& grid) {
     using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
-    DownsampleSource<TreeT> source(finer, grid.tree());
+    DownsampleSource<TreeT> source(finer, [&](std::int64_t, std::int64_t) { return FineWindow{finer, finer.scan().dims[2]}; });
+    return ingest(source, IngestOptions{}, progress);
+  });
+}
+
+Volume buildLodLevel(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress) {
+  const Volume& header = chunks.header();
+  if (chunks.inMemory()) return buildLodLevel(chunks.window(0, header.scan().dims[2]), progress);
+  const std::int64_t depth = header.scan().dims[2], layers = (depth + 7) / 8;
+  // A coarse slab (8 slices) needs fine layers [2s, 2s + 2): windows start on an even layer and
+  // reach the end of the plan's chunk that holds it, one layer more where that end is odd.
+  auto fetch = [&](std::int64_t z0, std::int64_t z1) {
+    const std::int64_t l0 = z0 / 8;
+    std::int64_t l1 = (z1 + 7) / 8;
+    for (const auto& c : plan.chunks)
+      if (c[0] <= l0 && l0 < c[1]) l1 = std::max(l1, c[1]);
+    if (l1 % 2) ++l1;
+    l1 = std::min(l1, layers);
+    const std::int64_t end = std::min(8 * l1, depth);
+    return FineWindow{chunks.window(z0, end), end};
+  };
+  return visitGrid(header, [&](const auto& grid) {
+    using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
+    DownsampleSource<TreeT> source(header, fetch);
     return ingest(source, IngestOptions{}, progress);
   });
 }

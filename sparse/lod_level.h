@@ -16,8 +16,21 @@
 
 namespace ctvdb::sparse {
 
+class ScanChunks;
+struct ChunkPlan;
+
 // The next coarser level of `finer`. Throws io::Cancelled when the interrupter asks.
 Volume buildLodLevel(const Volume& finer, io::Interrupter* progress = nullptr);
+// Level 1 of a scan worked on in chunks: the windows of `chunks` are read in z order, each a
+// whole number of pairs of 8-slice block layers (so every coarse slice's two fine slices are in one
+// window), starting with the plan's chunks and stretched by a layer where a chunk ends on an odd
+// layer. Never more than one window in memory. Bit for bit buildLodLevel of the whole scan (voxels,
+// tiles, value range, content hash, name).
+Volume buildLodLevel(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress = nullptr);
+
+// The number of coarser levels a scan of `dims` has: down to the first level one brick of
+// brickVoxels^3 covers (lodLevels(dims).size() - 1; 0 for a scan one brick covers).
+int coarserLevelCount(const std::array<std::int64_t, 3>& dims, int brickVoxels = 32);
 
 // The dims of level `level` of a scan of `dims` (ceil(d / 2^level) per axis).
 std::array<std::int64_t, 3> lodDims(const std::array<std::int64_t, 3>& dims, int level);

@@ -13,6 +13,10 @@
 #include <unistd.h>
 
 #include "io/atomic_file.h"
+#include "io/sub_progress.h"
+#include "sparse/lod_cache.h"
+#include "sparse/lod_level.h"
+#include "sparse/scan_chunks.h"
 
 namespace ctvdb::sparse {
 namespace {
@@ -176,12 +180,43 @@ std::string ScanCache::store(const Volume& volume, const ScanAnalysis& analysis)
   return {};
 }
 
+namespace {
+
+// The levels of detail of a scan whose analysis was just computed, each stored as it is made:
+// level 1 by `level1` (from the scan in memory, or window by window), the coarser ones each from
+// the one before, in memory. A level already in the cache (the same content hash) is not built
+// again: the next is built from it.
+template <typename Level1Fn>
+int storeLevels(const Volume& scan, const ScanCache& cache, io::Interrupter* progress, Level1Fn&& level1) {
+  const int last = coarserLevelCount(scan.scan().dims);
+  if (!cache.levels() || scan.info().sourcePath.empty() || last < 1) return 0;
+  if (progress) progress->start("Levels of detail");
+  int stored = 0;
+  Volume previous;
+  for (int l = 1; l <= last; ++l) {
+    if (auto cached = loadLodLevel(cache, scan, l)) {
+      previous = std::move(*cached);
+      continue;
+    }
+    // Level 1 is about 7/8 of the work.
+    io::SubProgress sub(progress, l == 1 ? 0 : 88 + 12 * (l - 2) / last, l == 1 ? 88 : 88 + 12 * (l - 1) / last);
+    Volume lod = l == 1 ? level1(sub.get()) : buildLodLevel(previous, sub.get());
+    stored += !storeLodLevel(cache, scan, l, lod).empty();
+    previous = std::move(lod);
+  }
+  if (progress) progress->end();
+  return stored;
+}
+
+}  // namespace
+
 ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Interrupter* progress) {
   if (auto cached = cache.load(volume)) return *cached;
   ScanAnalysis a;
   a.stats = computeLeafStats(volume, progress);
   a.histograms = computeHistograms(volume, a.stats.gradientMax, progress);
   a.cachePath = cache.store(volume, a);
+  a.levelsStored = storeLevels(volume, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(volume, p); });
   return a;
 }
 
@@ -194,12 +229,14 @@ ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCa
     if (auto cached = cache.load(header)) return *cached;
     a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
     a.cachePath = cache.store(header, a);
+    a.levelsStored = storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
     return a;
   }
   if (auto cached = cache.load(header)) return *cached;
   a.stats = computeLeafStats(chunks, plan, progress);
   a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
   a.cachePath = cache.store(header, a);
+  a.levelsStored = storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
   return a;
 }
 

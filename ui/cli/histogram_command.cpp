@@ -33,6 +33,7 @@ void addHistogramCommand(CLI::App& app) {
   auto image = std::make_shared<sparse::HistogramImageOptions>();
   auto* cmd = app.add_subcommand("histogram", "Write the 1D density and 2D density x gradient-magnitude histograms");
   addScanOptions(*cmd, *args);
+  addLodOption(*cmd, *args);
   addMemoryBudgetOption(*cmd, *args);
   cmd->add_option("--out", *prefix, "Output prefix: PREFIX_1d.csv, PREFIX_2d.csv, PREFIX_2d.png")->required();
   cmd->add_flag("--colour,--color", image->colour, "Colour-code the PNG (purple = few ... red = many) on white");
@@ -49,6 +50,7 @@ void addHistogramCommand(CLI::App& app) {
                  prefix->c_str(), prefix->c_str(), prefix->c_str(), h.valueMin, h.valueMax, h.gradientMax,
                  static_cast<unsigned long long>(sparse::histogramCap(h.densityGradient, *image)),
                  a.fromCache ? ", from the cache" : "");
+    if (a.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", a.levelsStored);
   });
 }
 

@@ -32,6 +32,7 @@ void addLhCommand(CLI::App& app) {
   auto lh = std::make_shared<LhArgs>();
   auto* cmd = app.add_subcommand("lh", "Mirrored LH values (PREFIX.vdb) and the LH histogram (PREFIX_hist.csv, .png)");
   addScanOptions(*cmd, *args);
+  addLodOption(*cmd, *args);
   addMemoryBudgetOption(*cmd, *args);
   cmd->add_option("--out", lh->prefix, "Output prefix: PREFIX.vdb, PREFIX_hist.csv, PREFIX_hist.png")->required();
   cmd->add_option("--threshold", lh->threshold,

@@ -62,6 +62,7 @@ void addPoresCommand(CLI::App& app) {
   auto a = std::make_shared<PoreArgs>();
   auto* cmd = app.add_subcommand("pores", "Find pores by feature size, measure them, and export .vdb / CSV / JSON");
   addScanOptions(*cmd, a->scan);
+  addLodOption(*cmd, a->scan);
   addMemoryBudgetOption(*cmd, a->scan);
   cmd->add_option("--vdb", a->vdb, "Write pore_id, feature_size (FloatGrids) and pores (BoolGrid)");
   cmd->add_option("--csv", a->csv, "Write one row per pore (see README for the columns)");

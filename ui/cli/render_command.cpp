@@ -54,6 +54,7 @@ void addRenderCommand(CLI::App& app) {
   auto a = std::make_shared<RenderCommandArgs>();
   auto* cmd = app.add_subcommand("render", "Render one frame (GL raycaster, headless) into a PNG");
   addScanOptions(*cmd, *scan);
+  addLodOption(*cmd, *scan);
   addRenderOptions(*cmd, *render);
   cmd->add_option("--mode", a->mode,
                   "iso|dvr|dvr-shaded|gm-modulated|gm2d|gm2d-shaded|lh|lh-shaded|fs|fs-shaded (default dvr-shaded)")
@@ -150,8 +151,9 @@ void addRenderCommand(CLI::App& app) {
       gpu::GlRaycaster gl(v, analysis.stats);
       if (a->atlasBudgetMb) gl.setAtlasBudget(static_cast<std::int64_t>(*a->atlasBudgetMb * 1048576.0));
       const sparse::ScanCache cache = scanCache(*scan);
-      gl.atlas().setLevels(sparse::loadLodLevels(cache, v));  // coarser levels from earlier runs
+      gl.atlas().setLevels(sparse::loadLodLevels(cache, v));  // coarser levels stored by the analysis
       const int cachedLevels = gl.atlas().levelsBuilt();
+      if (cachedLevels > 1) std::fprintf(stderr, "levels of detail: 1..%d from the cache\n", cachedLevels - 1);
       gl.setTransferFunction(tf);
       if (gm2d || lh || fs) gl.setTransferFunction2D(tf2d);
       if (lh) gl.setLhVolume(lhPair);
@@ -163,6 +165,8 @@ void addRenderCommand(CLI::App& app) {
                    static_cast<long long>(s.residentBricks),
                    static_cast<long long>(gl.atlas().bricks()[0]) * gl.atlas().bricks()[1] * gl.atlas().bricks()[2],
                    s.atlasBytes / 1e6, 100.0 * s.overhead(), static_cast<long long>(s.activeLeaves));
+      if (gl.atlas().levelsBuilt() > cachedLevels)
+        std::fprintf(stderr, "levels of detail: built %d..%d (not in the cache)\n", cachedLevels, gl.atlas().levelsBuilt() - 1);
       for (int l = cachedLevels; l < gl.atlas().levelsBuilt(); ++l) sparse::storeLodLevel(cache, v, l, gl.atlas().level(l));
       const gpu::GpuMemoryInfo& mem = gl.gpuMemory();
       std::string levels;

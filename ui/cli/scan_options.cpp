@@ -56,7 +56,13 @@ sparse::Volume loadVolume(const ScanArgs& args) {
   return sparse::loadScan(args.path, loadOptions(args), &progress);
 }
 
-sparse::ScanCache scanCache(const ScanArgs& args) { return sparse::ScanCache(!args.noCache); }
+sparse::ScanCache scanCache(const ScanArgs& args) { return sparse::ScanCache(!args.noCache, !args.noLod); }
+
+void addLodOption(CLI::App& command, ScanArgs& args) {
+  command.add_flag("--no-lod", args.noLod,
+                   "Do not build the GL levels of detail with the analysis (default: built on a cache miss and "
+                   "stored in the cache; a render over its atlas budget builds what it needs)");
+}
 
 void addMemoryBudgetOption(CLI::App& command, ScanArgs& args) {
   command

@@ -20,6 +20,7 @@ struct ScanArgs {
   std::int64_t headerBytes = 0;
   std::optional<double> air;
   bool noCache = false;
+  bool noLod = false;  // the analysis does not build the levels of detail
   bool quantize = false;
   std::string nonFinite = "refuse";  // refuse|zero|clamp
   std::int64_t memoryBudgetMb = 0;  // 0: 3/4 of the machine's RAM
@@ -29,6 +30,9 @@ void addScanOptions(CLI::App& command, ScanArgs& args);
 sparse::LoadOptions loadOptions(const ScanArgs& args);
 sparse::Volume loadVolume(const ScanArgs& args);
 sparse::ScanCache scanCache(const ScanArgs& args);
+// --no-lod on commands that analyse a scan: a cache miss does not build and store the coarser
+// levels of detail (they are built when a render needs them instead).
+void addLodOption(CLI::App& command, ScanArgs& args);
 // --memory-budget-mb on commands that preprocess within a budget.
 void addMemoryBudgetOption(CLI::App& command, ScanArgs& args);
 std::int64_t memoryBudgetBytes(const ScanArgs& args);
