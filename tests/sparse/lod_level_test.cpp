@@ -1,6 +1,6 @@
 // Levels of detail (sparse/lod_level.h): dims, geometry, and every voxel the rounded mean of the
 // finer voxels it covers, for each storage type and odd dims; the result does not depend on the
-// thread count.
+// thread count; level 1 built window by window from chunks equals the whole-scan build bit for bit.
 #include "sparse/lod_level.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,13 @@
 #include <random>
 
 #include "io/memory_source.h"
+#include "io/phantom.h"
 #include "sparse/ingest.h"
+#include "sparse/leaf_stats.h"
+#include "sparse/load_scan.h"
+#include "sparse/scan_chunks.h"
+#include "sparse/vdb_file.h"
+#include "tests/test_support.h"
 
 using namespace ctvdb;
 
@@ -90,4 +96,82 @@ TEST(LodLevel, IndependentOfTheThreadCount) {
   for (std::int64_t z = 0; z < all.scan().dims[2]; ++z)
     for (std::int64_t y = 0; y < all.scan().dims[1]; ++y)
       for (std::int64_t x = 0; x < all.scan().dims[0]; ++x) ASSERT_EQ(all.value(x, y, z), single.value(x, y, z));
+}
+
+namespace {
+
+// Every voxel, the tiles and the header of two levels.
+void expectIdentical(const sparse::Volume& a, const sparse::Volume& b) {
+  ASSERT_EQ(a.scan().dims, b.scan().dims);
+  EXPECT_EQ(a.info().storage, b.info().storage);
+  EXPECT_EQ(a.info().minValue, b.info().minValue);
+  EXPECT_EQ(a.info().maxValue, b.info().maxValue);
+  EXPECT_EQ(a.info().contentHash, b.info().contentHash);
+  EXPECT_EQ(a.info().sourcePath, b.info().sourcePath);
+  EXPECT_EQ(a.leafCount(), b.leafCount());
+  EXPECT_EQ(a.tileBlockCount(), b.tileBlockCount());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.scan().spacing[i], b.scan().spacing[i]);
+    EXPECT_EQ(a.scan().origin[i], b.scan().origin[i]);
+  }
+  const auto& d = a.scan().dims;
+  for (std::int64_t z = 0; z < d[2]; ++z)
+    for (std::int64_t y = 0; y < d[1]; ++y)
+      for (std::int64_t x = 0; x < d[0]; ++x) ASSERT_EQ(a.value(x, y, z), b.value(x, y, z)) << x << "," << y << "," << z;
+}
+
+// A phantom whose dims are not multiples of 8 (13 block layers, the last partial), with air
+// tiles and background blocks.
+io::PhantomOptions oddPhantom() {
+  io::PhantomOptions o;
+  o.dims = {90, 84, 100};
+  o.seed = 11;
+  o.poreCount = 20;
+  return o;
+}
+
+}  // namespace
+
+// Level 1 built window by window from a .vdb read in chunks (1, 2, 3 and 5 block layers a chunk:
+// chunks that end on odd layers, so windows are stretched) equals the whole-scan build bit for bit.
+TEST(LodLevel, ChunkedFromVdbWindowsEqualsTheWholeScan) {
+  test::TempDir dir;
+  io::PhantomSource phantom(oddPhantom());
+  const std::string vdb = dir.file("p.vdb");
+  sparse::writeVolumeVdb(sparse::ingest(phantom), vdb, false);
+  const sparse::Volume scan = sparse::loadScan(vdb);
+  const sparse::Volume whole = sparse::buildLodLevel(scan);
+  EXPECT_GT(whole.leafCount(), 0);
+  auto file = sparse::vdbFileChunks(vdb);
+  ASSERT_FALSE(file->inMemory());
+  for (std::int64_t layers : {1, 2, 3, 5}) {
+    SCOPED_TRACE(layers);
+    const sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), layers);
+    ASSERT_GT(plan.chunks.size(), 1u);
+    expectIdentical(whole, sparse::buildLodLevel(*file, plan));
+  }
+}
+
+// The same from chunks streamed straight from the reader (a .mhd), and from the tree in memory.
+TEST(LodLevel, ChunkedFromTheReaderAndFromMemoryEqualsTheWholeScan) {
+  test::TempDir dir;
+  const std::string mhd = dir.file("p.mhd");
+  io::writePhantom(mhd, oddPhantom());
+  const sparse::Volume scan = sparse::loadScan(mhd);
+  const sparse::Volume whole = sparse::buildLodLevel(scan);
+  auto source = sparse::sourceChunks(mhd);
+  // The header learns its range and hash in a first pass (the analysis's leaf statistics).
+  const sparse::ChunkPlan plan = sparse::fixedChunkPlan(source->header().info(), 3);
+  sparse::computeLeafStats(*source, plan);
+  ASSERT_TRUE(source->complete());
+  expectIdentical(whole, sparse::buildLodLevel(*source, plan));
+  auto memory = sparse::memoryChunks(scan);
+  expectIdentical(whole, sparse::buildLodLevel(*memory, sparse::fixedChunkPlan(scan.info(), 2)));
+}
+
+TEST(LodLevel, CoarserLevelCountStopsAtOneBrick) {
+  EXPECT_EQ(sparse::coarserLevelCount({32, 32, 32}), 0);
+  EXPECT_EQ(sparse::coarserLevelCount({33, 32, 32}), 1);
+  EXPECT_EQ(sparse::coarserLevelCount({1024, 1024, 500}), 5);
+  EXPECT_EQ(sparse::coarserLevelCount({100, 70, 40}), 2);
 }
