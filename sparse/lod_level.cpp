@@ -71,28 +71,48 @@ class DownsampleSource final : public io::SliceSource {
     auto* out = static_cast<ValueT*>(dst);
     const auto& d = info_.dims;
     const BlockTable<TreeT>& table = *table_;
+    // The 2 x 2 x 2 fine voxels of a coarse voxel start at even coordinates, so they lie in one fine
+    // block: one table entry serves them all (and 4 coarse voxels in x). A constant block gives its
+    // value; the voxels counted are 1, 2, 4 or 8, so the integer path rounds exactly as
+    // floor(mean + 0.5) does, and the float path sums in the same order as the definition.
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, count * d[1]), [&](const auto& r) {
       for (std::int64_t row = r.begin(); row != r.end(); ++row) {
         const std::int64_t z = z0 + row / d[1], y = row % d[1];
-        for (std::int64_t x = 0; x < d[0]; ++x) {
-          double sum = 0;
-          int n = 0;
-          for (std::int64_t fz = 2 * z; fz < std::min(2 * z + 2, fine_[2]); ++fz)
-            for (std::int64_t fy = 2 * y; fy < std::min(2 * y + 2, fine_[1]); ++fy)
-              for (std::int64_t fx = 2 * x; fx < std::min(2 * x + 2, fine_[0]); ++fx) {
-                sum += static_cast<double>(BlockTable<TreeT>::voxel(table.at(fx >> 3, fy >> 3, fz >> 3), int(fx & 7),
-                                                                    int(fy & 7), int(fz & 7)));
-                ++n;
-              }
-          const double mean = sum / n;
-          ValueT v;
-          if constexpr (std::is_floating_point_v<ValueT>) v = static_cast<ValueT>(mean);
-          else v = static_cast<ValueT>(std::floor(mean + 0.5));
-          out[static_cast<std::size_t>(row) * d[0] + x] = v;
+        const std::int64_t fz = 2 * z, fy = 2 * y;
+        const int nz = fz + 1 < fine_[2] ? 2 : 1, ny = fy + 1 < fine_[1] ? 2 : 1;
+        const int lz = int(fz & 7), ly = int(fy & 7);
+        ValueT* dstRow = out + static_cast<std::size_t>(row) * d[0];
+        for (std::int64_t bx = 0; bx * 4 < d[0]; ++bx) {
+          const auto& e = table.at(bx, fy >> 3, fz >> 3);
+          const std::int64_t x1 = std::min<std::int64_t>(d[0], bx * 4 + 4);
+          if (!e.leaf) {
+            for (std::int64_t x = bx * 4; x < x1; ++x) dstRow[x] = e.value;
+            continue;
+          }
+          const ValueT* v = e.leaf->buffer().data();
+          for (std::int64_t x = bx * 4; x < x1; ++x) {
+            const std::int64_t fx = 2 * x;
+            const int nx = fx + 1 < fine_[0] ? 2 : 1, lx = int(fx & 7);
+            const int n = nx * ny * nz;
+            if constexpr (std::is_floating_point_v<ValueT>) {
+              double sum = 0;
+              for (int k = 0; k < nz; ++k)
+                for (int j = 0; j < ny; ++j)
+                  for (int i = 0; i < nx; ++i) sum += static_cast<double>(v[((lx + i) << 6) | ((ly + j) << 3) | (lz + k)]);
+              dstRow[x] = static_cast<ValueT>(sum / n);
+            } else {
+              std::uint32_t sum = 0;
+              for (int k = 0; k < nz; ++k)
+                for (int j = 0; j < ny; ++j)
+                  for (int i = 0; i < nx; ++i) sum += v[((lx + i) << 6) | ((ly + j) << 3) | (lz + k)];
+              dstRow[x] = static_cast<ValueT>((sum + std::uint32_t(n / 2)) / std::uint32_t(n));
+            }
+          }
         }
       }
     });
   }
+
  private:
   FineWindowFn fetch_;
   std::array<std::int64_t, 3> fine_;

@@ -190,28 +190,34 @@ template <typename Level1Fn>
 int storeLevels(const Volume& scan, const ScanCache& cache, io::Interrupter* progress, Level1Fn&& level1) {
   const int last = coarserLevelCount(scan.scan().dims);
   if (!cache.levels() || scan.info().sourcePath.empty() || last < 1) return 0;
-  if (progress) progress->start("Levels of detail");
   int stored = 0;
+  bool started = false;
   Volume previous;
   for (int l = 1; l <= last; ++l) {
     if (auto cached = loadLodLevel(cache, scan, l)) {
       previous = std::move(*cached);
       continue;
     }
+    if (progress && !started) progress->start("Levels of detail");
+    started = true;
     // Level 1 is about 7/8 of the work.
     io::SubProgress sub(progress, l == 1 ? 0 : 88 + 12 * (l - 2) / last, l == 1 ? 88 : 88 + 12 * (l - 1) / last);
     Volume lod = l == 1 ? level1(sub.get()) : buildLodLevel(previous, sub.get());
     stored += !storeLodLevel(cache, scan, l, lod).empty();
     previous = std::move(lod);
   }
-  if (progress) progress->end();
+  if (progress && started) progress->end();
   return stored;
 }
 
 }  // namespace
 
 ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Interrupter* progress) {
-  if (auto cached = cache.load(volume)) return *cached;
+  if (auto cached = cache.load(volume)) {
+    // Levels missing from an earlier --no-lod or cancelled run are built now; present ones are only opened.
+    cached->levelsStored = storeLevels(volume, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(volume, p); });
+    return *cached;
+  }
   ScanAnalysis a;
   a.stats = computeLeafStats(volume, progress);
   a.histograms = computeHistograms(volume, a.stats.gradientMax, progress);
@@ -226,13 +232,21 @@ ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCa
   if (!chunks.complete()) {
     // Straight from a reader: the first pass learns the content hash the cache is keyed by.
     a.stats = computeLeafStats(chunks, plan, progress);
-    if (auto cached = cache.load(header)) return *cached;
+    if (auto cached = cache.load(header)) {
+      cached->levelsStored =
+          storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
+      return *cached;
+    }
     a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
     a.cachePath = cache.store(header, a);
     a.levelsStored = storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
     return a;
   }
-  if (auto cached = cache.load(header)) return *cached;
+  if (auto cached = cache.load(header)) {
+    cached->levelsStored =
+        storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
+    return *cached;
+  }
   a.stats = computeLeafStats(chunks, plan, progress);
   a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
   a.cachePath = cache.store(header, a);

@@ -6,7 +6,9 @@
 //
 // On a cache miss the analysis also builds every coarser level of detail of the scan (sparse/
 // lod_level.h, for the GL raycaster's atlas budget) and stores them with sparse/lod_cache.h, so a
-// later render or viewer finds them; ScanCache(enabled, false) (--no-lod) skips that, and a
+// later render or viewer finds them; on a hit it builds only the levels that are missing (an
+// earlier --no-lod or cancelled run; a corrupt or mismatched level counts as missing) and opens
+// the others' headers only. ScanCache(enabled, false) (--no-lod) skips all of that, and a
 // disabled cache (--no-cache) stores no levels either.
 #pragma once
 #include <optional>
@@ -24,7 +26,7 @@ struct ScanAnalysis {
   Histograms histograms;
   bool fromCache = false;
   std::string cachePath;  // where it was loaded from or stored to; empty if nowhere
-  int levelsStored = 0;   // coarser levels of detail built and stored by this analysis
+  int levelsStored = 0;   // coarser levels of detail built and stored by this call
 };
 
 class ScanCache {
@@ -46,7 +48,7 @@ class ScanCache {
 };
 
 // Loads the analysis from the cache, or computes it (leaf statistics, then histograms) and stores
-// it, then builds and stores the levels of detail (when cache.levels()).
+// it; then builds and stores the levels of detail not in the cache yet (when cache.levels()).
 ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Interrupter* progress = nullptr);
 // The same over chunks (one window at a time); keyed and stored like the whole-scan analysis.
 // Level 1 is built window by window (sparse/lod_level.h), the coarser ones from it in memory.

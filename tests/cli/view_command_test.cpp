@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -254,3 +255,53 @@ TEST_F(ViewCommand, PoresTableGoesToAPoreAndExports) {
 }
 
 }  // namespace
+
+// The GPU atlas budget (issue 7): a budget of a fraction of one brick's slot, from the command line
+// or from a session, makes the atlas show every active brick at a coarser level; the level comes
+// from the cache (the analysis at load stored it), and the part is not blank.
+TEST_F(ViewCommand, ATinyAtlasBudgetShowsTheCachedCoarserLevel) {
+  TempDir dir;
+  const std::string part = dir.file("lod.mhd");
+  ASSERT_EQ(std::system((std::string("env CTVDB_QUIET=1 ") + CTVDB_EXE + " phantom " + part +
+                         " --dims 64 64 64 >/dev/null 2>&1").c_str()),
+            0);
+  auto check = [&](const std::string& stateFile, const std::string& shot, const std::string& setting) {
+    const json state = readJson(stateFile);
+    EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
+    const json& atlas = state["atlas"];
+    EXPECT_EQ(atlas["budget_setting"], setting);
+    EXPECT_EQ(atlas["budget_bytes"].get<std::int64_t>(), static_cast<std::int64_t>(std::stod(setting) * 1048576));
+    EXPECT_EQ(atlas["levels_loaded"].get<int>(), 1);  // 64^3: level 1 (32^3) is the only coarser one
+    EXPECT_EQ(atlas["coarsest_level"].get<int>(), 1) << atlas.dump();
+    EXPECT_EQ(atlas["finest_level"].get<int>(), 1) << atlas.dump();  // one slot: everything at level 1
+    ASSERT_EQ(atlas["bricks_at_level"].size(), 2u);
+    EXPECT_EQ(atlas["bricks_at_level"][0].get<int>(), 0);
+    EXPECT_EQ(atlas["bricks_at_level"][1].get<int>(), atlas["active_bricks"].get<int>());
+    EXPECT_GT(atlas["active_bricks"].get<int>(), 1);
+    const ctvdb::io::RgbImage image = ctvdb::io::readPng(shot);
+    EXPECT_GT(nonBackgroundFraction(image, state["rects"]["view"]), 0.05);
+  };
+  // From the command line.
+  ViewerRun r = runUnderXvfb(part + " --size 800x600 --atlas-budget-mb 0.05 --screenshot " + dir.file("a.png") +
+                                 " --dump-state " + dir.file("a.json"),
+                             dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  check(dir.file("a.json"), dir.file("a.png"), "0.05");
+  EXPECT_TRUE(std::filesystem::exists(part + ".ctvdb-cache")) << "the analysis was cached";
+  // From a session (which keeps it when saved again).
+  writeText(dir.file("s.json"), "{\"ctvdb-session\": 1, \"scan\": {\"path\": \"lod.mhd\"}, \"render\": {\"atlas_budget_mb\": 0.04}}");
+  writeText(dir.file("save.txt"), "ui save-session " + dir.file("saved.json") + "\n");
+  r = runUnderXvfb("--session " + dir.file("s.json") + " --size 800x600 --script " + dir.file("save.txt") +
+                       " --screenshot " + dir.file("b.png") + " --dump-state " + dir.file("b.json"),
+                   dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  check(dir.file("b.json"), dir.file("b.png"), "0.04");
+  EXPECT_EQ(readJson(dir.file("saved.json"))["render"]["atlas_budget_mb"].get<double>(), 0.04);
+  // Without a budget setting: auto, the whole scan at level 0 (llvmpipe: 512 MiB).
+  r = runUnderXvfb(part + " --size 800x600 --screenshot " + dir.file("c.png") + " --dump-state " + dir.file("c.json"), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json c = readJson(dir.file("c.json"));
+  EXPECT_EQ(c["atlas"]["budget_setting"], "auto");
+  EXPECT_EQ(c["atlas"]["finest_level"].get<int>(), 0);
+  EXPECT_EQ(c["atlas"]["coarsest_level"].get<int>(), 0);
+}

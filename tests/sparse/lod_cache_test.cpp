@@ -79,8 +79,9 @@ std::string writeRamp(const TempDir& dir) {
 
 }  // namespace
 
-// A cache miss of the analysis builds and stores every coarser level (down to one brick); a hit,
-// --no-lod (ScanCache(true, false)) and --no-cache store none.
+// The analysis builds and stores every coarser level (down to one brick) that is not cached yet,
+// on a miss or a hit; levels already there are not built again; --no-lod (ScanCache(true, false))
+// and --no-cache store none.
 TEST(LodCache, TheAnalysisStoresEveryLevel) {
   TempDir dir;
   const sparse::Volume scan = sparse::loadScan(writeRamp(dir));
@@ -90,10 +91,9 @@ TEST(LodCache, TheAnalysisStoresEveryLevel) {
   const sparse::ScanAnalysis noLod = sparse::analyzeScan(scan, sparse::ScanCache(true, false));
   EXPECT_EQ(noLod.levelsStored, 0);
   EXPECT_TRUE(sparse::loadLodLevels(sparse::ScanCache(), scan).empty());
-  std::filesystem::remove(noLod.cachePath);
-
+  // The analysis is cached now, the levels not: a hit builds the missing levels.
   const sparse::ScanAnalysis first = sparse::analyzeScan(scan, sparse::ScanCache());
-  EXPECT_FALSE(first.fromCache);
+  EXPECT_TRUE(first.fromCache);
   EXPECT_EQ(first.levelsStored, 2);
   const auto levels = sparse::loadLodLevels(sparse::ScanCache(), scan);
   ASSERT_EQ(levels.size(), 2u);

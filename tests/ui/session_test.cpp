@@ -22,6 +22,7 @@ Session fullSession() {
   s.render.mode = gpu::RenderMode::LhShaded;
   s.render.stepVoxels = 0.37;
   s.coarseStep = 3;
+  s.atlasBudgetMb = 96.5;
   s.render.earlyTermination = 0.9;
   s.render.jitter = true;
   s.render.jitterSeed = 4000000000u;
@@ -80,6 +81,10 @@ TEST(Session, AShortSessionTakesTheDefaults) {
   EXPECT_TRUE(s == want);
   EXPECT_EQ(s.render.mode, gpu::RenderParams{}.mode);
   EXPECT_TRUE(s.tf2d[0].widgets.empty());
+  EXPECT_FALSE(s.atlasBudgetMb);  // a session from before the atlas budget: "auto"
+  EXPECT_NE(formatSession(s).find("\"atlas_budget_mb\": \"auto\""), std::string::npos);
+  EXPECT_EQ(parseSession(R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"atlas_budget_mb": 8}})", "f").atlasBudgetMb,
+            std::optional<double>(8.0));
   // Unknown keys are ignored (forward compatible within a version).
   EXPECT_NO_THROW(parseSession(R"({"ctvdb-session": 1, "scan": {"path": "x"}, "later": 5})", "f"));
 }
@@ -109,6 +114,8 @@ TEST(Session, BrokenSessionsNameTheFileAndTheProblem) {
       {R"({"ctvdb-session": 1, "scan": {"path": "x", "type": "int64"}})", "scan.type"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"mode": "xray"}})", "render.mode"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"step": 0}})", "render.step: must be a number > 0"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"atlas_budget_mb": 0}})", "render.atlas_budget_mb"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"atlas_budget_mb": "big"}})", "render.atlas_budget_mb"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "camera": {"distance": "far"}})", "camera.distance"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "clip": {"min": [1, 2]}})", "clip.min"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "tf1d": {"points": [[0, 1, 1, 1]]}})", "tf1d.points[0]"},

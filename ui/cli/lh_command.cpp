@@ -56,6 +56,8 @@ void addLhCommand(CLI::App& app) {
     if (scan.plan.whole()) {
       std::optional<sparse::ScanAnalysis> analysis;
       if (!lh->threshold) analysis = sparse::analyzeScan(v, scanCache(*args), &progress);
+      if (analysis && analysis->levelsStored > 0)
+        std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis->levelsStored);
       const auto t0 = std::chrono::steady_clock::now();
       result = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
       seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -64,6 +66,7 @@ void addLhCommand(CLI::App& app) {
       // Out of core: the histogram over all chunks, the LH values one .vdb per chunk, written
       // while the chunk is in memory (PREFIX_zFIRST-LAST.vdb, slices inclusive).
       const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(*args), &progress);
+      if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
       const auto t0 = std::chrono::steady_clock::now();
       std::size_t files = 0;
       result = sparse::computeLh(*scan.chunks, scan.plan, o, analysis.histograms, &progress,

@@ -30,6 +30,7 @@ void runPores(const PoreArgs& a) {
   const sparse::Volume& volume = scan.chunks->header();
   io::ProgressBar progress(progressEnabled());
   const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(a.scan), &progress);
+  if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
   if (a.threshold) s.features.thresholds[0] = *a.threshold;

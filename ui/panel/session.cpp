@@ -181,7 +181,7 @@ bool Session::operator==(const Session& o) const {
   bool tf1dEqual = tf1d.space == o.tf1d.space && tf1d.points.size() == o.tf1d.points.size();
   for (std::size_t i = 0; tf1dEqual && i < tf1d.points.size(); ++i)
     tf1dEqual = tf1d.points[i].x == o.tf1d.points[i].x && tf1d.points[i].rgba == o.tf1d.points[i].rgba;
-  return scan == o.scan && renderEqual && coarseStep == o.coarseStep && target() == o.target() && tf1dEqual &&
+  return scan == o.scan && renderEqual && coarseStep == o.coarseStep && atlasBudgetMb == o.atlasBudgetMb && target() == o.target() && tf1dEqual &&
          tf2dMode == o.tf2dMode && tf2d == o.tf2d && histogram.colour == o.histogram.colour &&
          histogram.capFraction == o.histogram.capFraction;
 }
@@ -207,6 +207,7 @@ std::string formatSession(const Session& s) {
                  {"skipping", r.skipping},
                  {"background", json::array({r.background[0], r.background[1], r.background[2], r.background[3]})},
                  {"light", {{"ka", r.light.ka}, {"kd", r.light.kd}, {"ks", r.light.ks}, {"shininess", r.light.shininess}}}};
+  j["render"]["atlas_budget_mb"] = s.atlasBudgetMb ? json(*s.atlasBudgetMb) : json("auto");
   j["camera"] = {{"azimuth", r.camera.azimuthDeg}, {"elevation", r.camera.elevationDeg},
                  {"distance", r.camera.distance},  {"fov_y", r.camera.fovYDeg},
                  {"target", vec3Json(s.target())}};
@@ -291,6 +292,11 @@ Session parseSession(const std::string& text, const std::string& nameForErrors) 
       if (!gpu::parseRenderMode(mode, &r.mode)) throw KeyError("render.mode", "unknown render mode '" + mode + "'");
       r.stepVoxels = getPositive(*rj, "step", "render.", r.stepVoxels);
       s.coarseStep = getPositive(*rj, "coarse_step", "render.", s.coarseStep);
+      if (const json* budget = member(*rj, "atlas_budget_mb")) {
+        if (budget->is_string() && budget->get<std::string>() == "auto") s.atlasBudgetMb.reset();
+        else if (budget->is_number() && budget->get<double>() > 0) s.atlasBudgetMb = budget->get<double>();
+        else throw KeyError("render.atlas_budget_mb", "must be a number of MiB > 0 or \"auto\"");
+      }
       r.earlyTermination = getNumber(*rj, "early_termination", "render.", r.earlyTermination);
       if (!(r.earlyTermination > 0 && r.earlyTermination <= 1))
         throw KeyError("render.early_termination", "must be in (0, 1]");

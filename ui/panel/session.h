@@ -15,6 +15,9 @@
 //                 "early_termination": 0.98, "jitter": false, "jitter_seed": 1,
 //                 "iso_value": 0.0, "iso_refinement": 8, "skipping": true,
 //                 "background": [0, 0, 0, 1],
+//                 "atlas_budget_mb": "auto",   // GPU brick atlas budget, MiB > 0, or "auto" (what
+//                                              // the driver says, gpu/gpu_memory.h); added in 1,
+//                                              // absent in older files: "auto"
 //                 "light": { "ka": 0.25, "kd": 0.75, "ks": 0.35, "shininess": 24 } },
 //     "camera": { "azimuth": 35, "elevation": 25, "distance": 1.6, "fov_y": 35,
 //                 "target": [0, 0, 0] },        // pan: offset from the box centre, index voxels
@@ -70,6 +73,7 @@ struct Session {
   // camera (its target is the pan), clip, light, background. width and height are the window's business: not saved.
   gpu::RenderParams render;
   double coarseStep = 4.0;                  // progressive refinement's step while moving
+  std::optional<double> atlasBudgetMb;      // the GPU atlas budget, MiB; none: "auto"
   // The pan, the same as render.camera.target (kept for callers that set it on its own): "camera.
   // target" is written from render.camera.target, or from this where that is zero; reading sets both.
   std::array<double, 3> cameraTarget{0, 0, 0};

@@ -50,6 +50,7 @@ panel::Session ViewerApp::session() const {
   s.render = params_;
   s.render.camera = camera_.camera();
   s.coarseStep = coarseStep_;
+  s.atlasBudgetMb = atlasBudget_.mb;
   s.cameraTarget = camera_.target();
   s.tf1d = tf1d_.tf();
   s.tf2dMode = tf2dMode_;
@@ -85,6 +86,7 @@ void ViewerApp::applySession(const panel::Session& s, const std::string& scanPat
   const gpu::RenderMode mode = s.render.mode;
   params_ = s.render;
   coarseStep_ = s.coarseStep;
+  setAtlasBudget(panel::AtlasBudgetSetting{s.atlasBudgetMb});
   camera_.setCamera(s.render.camera);
   camera_.setTarget(s.target());
   const LoadedScan* scan = pre_.scan();

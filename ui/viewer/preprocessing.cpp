@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "sparse/load_scan.h"
+#include "sparse/lod_cache.h"
 
 namespace ctvdb::viewer {
 namespace {
@@ -27,6 +28,8 @@ void Preprocessing::startLoad(const cli::ScanArgs& args) {
     const auto t0 = std::chrono::steady_clock::now();
     result->volume = sparse::loadScan(result->args.path, cli::loadOptions(result->args), &progress);
     result->analysis = sparse::analyzeScan(result->volume, cli::scanCache(result->args), &progress);
+    // The levels the analysis stored (opened with delayed loading: voxels are read when uploaded).
+    result->levels = sparse::loadLodLevels(cli::scanCache(result->args), result->volume);
     result->poreSettings =
         sparse::derivePoreSettings(result->analysis.histograms, result->volume.scan().voxelCount());
     result->poreSettings.features.maxSize =

@@ -27,6 +27,7 @@ struct LoadedScan {
   sparse::Volume volume;
   sparse::ScanAnalysis analysis;
   sparse::PoreSettings poreSettings;  // derived from the histogram, as `ctvdb pores` does
+  std::vector<sparse::Volume> levels;  // the cached levels of detail 1, 2, ... (sparse/lod_cache.h)
   double loadSeconds = 0.0;
 };
 

@@ -1,6 +1,7 @@
 // The render panel: every render mode, the quality knobs (step, the moving step of progressive
 // refinement, early termination, jitter, resolution), the clip box with illuminated clipping and
-// its layer, the fps read-out, and the background jobs with their progress bars and Cancel.
+// its layer, the fps read-out, the background jobs with their progress bars and Cancel, and the GPU
+// atlas budget with the active bricks shown at each level of detail.
 #include <imgui.h>
 
 #include <algorithm>
@@ -36,6 +37,43 @@ void ViewerApp::drawJobs() {
       if (ImGui::SmallButton("Find pores (feature size)")) pre_.startFeatureSize();
     }
   }
+}
+
+void ViewerApp::setAtlasBudget(const panel::AtlasBudgetSetting& budget) {
+  atlasBudget_ = budget;
+  atlasBudgetEdit_ = budget.text();
+  if (raycaster_) {
+    raycaster_->setAtlasBudget(atlasBudget_.bytes(raycaster_->gpuMemory()));
+    renderDirty_ = true;
+  }
+}
+
+void ViewerApp::drawAtlasBudget() {
+  if (atlasBudgetEdit_.empty()) atlasBudgetEdit_ = atlasBudget_.text();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%s", atlasBudgetEdit_.c_str());
+  ImGui::SetNextItemWidth(100);
+  if (ImGui::InputText("Atlas budget (MiB or auto)", buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    if (const auto b = panel::parseAtlasBudget(buf)) setAtlasBudget(*b);
+    else error(std::string("atlas budget: \"") + buf + "\" is not a number of MiB > 0 or auto");
+  } else {
+    atlasBudgetEdit_ = buf;
+  }
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Auto")) setAtlasBudget(panel::AtlasBudgetSetting{});
+  if (!raycaster_) return;
+  const gpu::BrickAtlasStats& s = raycaster_->atlas().stats();
+  ImGui::Text("In use: %.1f MB of %.1f MB (%s); %lld of %lld bricks resident", s.atlasBytes / 1e6,
+              raycaster_->atlasBudget() / 1e6, atlasBudget_.source(raycaster_->gpuMemory()).c_str(),
+              static_cast<long long>(s.residentBricks),
+              static_cast<long long>(raycaster_->atlas().bricks()[0]) * raycaster_->atlas().bricks()[1] *
+                  raycaster_->atlas().bricks()[2]);
+  const auto lines = panel::bricksAtLevelLines(s.bricksAtLevel);
+  if (lines.empty()) ImGui::TextDisabled("No active bricks.");
+  for (const std::string& line : lines) ImGui::BulletText("%s", line.c_str());
+  const LoadedScan* scan = pre_.scan();
+  ImGui::TextDisabled("Coarser levels: %d from the cache, %d held", scan ? static_cast<int>(scan->levels.size()) : 0,
+                      raycaster_->atlas().levelsBuilt() - 1);
 }
 
 void ViewerApp::drawRenderPanel() {
@@ -91,6 +129,8 @@ void ViewerApp::drawRenderPanel() {
     ImGui::SameLine();
     ImGui::Checkbox("Empty-space skipping", &params_.skipping);
   }
+
+  if (ImGui::CollapsingHeader("GPU memory", ImGuiTreeNodeFlags_DefaultOpen)) drawAtlasBudget();
 
   if (ImGui::CollapsingHeader("Clip box", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Checkbox("Clip (Alt+K)", &params_.clip.enabled);

@@ -55,7 +55,8 @@ gpu::RenderParams ViewerApp::currentParams(int width, int height, bool coarse) c
 void ViewerApp::updateRender(int width, int height) {
   if (!raycaster_) return;
   // Transfer functions: re-uploaded only when the models changed.
-  bool tfChanged = false;
+  bool tfChanged = renderDirty_;  // e.g. a new atlas budget
+  renderDirty_ = false;
   if (tf1d_.version() != tf1dVersionUploaded_) {
     raycaster_->setTransferFunction(tf1d_.tf());
     tf1dVersionUploaded_ = tf1d_.version();

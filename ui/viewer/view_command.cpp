@@ -14,6 +14,7 @@ void addViewCommand(CLI::App& app) {
   auto size = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("view", "The desktop viewer: 3D view, 1D and 2D transfer-function panels, clipping, pores");
   addScanOptions(*cmd, o->scan);
+  addLodOption(*cmd, o->scan);
   cmd->get_option("scan")->required(false);
   cmd->add_option("--script", o->script, "Replay the input events of FILE (keys, clicks, drags, wheel), one a frame");
   cmd->add_option("--screenshot", o->screenshot,
@@ -25,7 +26,15 @@ void addViewCommand(CLI::App& app) {
   cmd->add_option("--step", o->step, "Sampling step in voxels (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--max-frames", o->maxFrames, "Exit after N frames")->check(CLI::PositiveNumber);
   cmd->add_flag("--lh", o->startLh, "Start computing the LH values at once (in the background)");
-  cmd->callback([o, size] {
+  auto budget = std::make_shared<std::string>();
+  cmd->add_option("--atlas-budget-mb", *budget,
+                  "GPU memory for the brick atlas, MiB, or auto (3/4 of the free memory where the driver tells it, "
+                  "else 512; the default); overrides the session's");
+  cmd->callback([o, size, budget] {
+    if (!budget->empty()) {
+      o->atlasBudget = panel::parseAtlasBudget(*budget);
+      if (!o->atlasBudget) throw CLI::ValidationError("--atlas-budget-mb", "expected a number of MiB > 0 or auto");
+    }
     if (!size->empty()) {
       int w = 0, h = 0;
       char x = 0;

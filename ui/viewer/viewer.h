@@ -2,9 +2,11 @@
 // raycaster, the io/ transfer-function models, the sparse/ algorithms and the ui/panel/ interaction
 // model; it adds no rendering or classification of its own.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "ui/cli/scan_options.h"
+#include "ui/panel/atlas_budget.h"
 
 namespace ctvdb::viewer {
 
@@ -19,6 +21,7 @@ struct ViewerOptions {
   double step = 1.0;         // the full sampling step, voxels
   int maxFrames = 0;         // > 0: exit after this many frames (scripts and measurements)
   bool startLh = false;      // start the LH job at once (to measure frames while it runs)
+  std::optional<panel::AtlasBudgetSetting> atlasBudget;  // --atlas-budget-mb: over the session's
 };
 
 // Runs the window until it is closed (or the script / screenshot is done). Returns the exit code.

@@ -58,6 +58,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options) : options_(options) {
   }
   if (!options.session.empty()) loadSession(options.session);
   else if (!options.scan.path.empty()) openScan(options.scan);
+  if (options.atlasBudget) setAtlasBudget(*options.atlasBudget);  // the command line's over the session's
 }
 
 ViewerApp::~ViewerApp() {
@@ -257,6 +258,8 @@ void ViewerApp::onScanLoaded() {
   try {
     raycaster_.reset();
     raycaster_ = std::make_unique<gpu::GlRaycaster>(scan->volume, scan->analysis.stats);
+    raycaster_->atlas().setLevels(scan->levels);  // the levels of detail the analysis cached
+    raycaster_->setAtlasBudget(atlasBudget_.bytes(raycaster_->gpuMemory()));
   } catch (const std::exception& e) {
     raycaster_.reset();
     error(scan->args.path + ": " + e.what());
@@ -458,6 +461,11 @@ bool ViewerApp::uiCommand(const std::string& name, const std::vector<std::string
   } else if (name == "moving-resolution") {
     need(1);
     movingScale_ = std::clamp(std::stof(args[0]), 0.05f, 1.0f);
+  } else if (name == "atlas-budget") {
+    need(1);
+    const auto budget = panel::parseAtlasBudget(args[0]);
+    if (!budget) throw std::runtime_error("atlas-budget: expected a number of MiB > 0 or auto");
+    setAtlasBudget(*budget);
   } else if (name == "coarse-step") {
     need(1);
     coarseStep_ = std::stod(args[0]);
@@ -558,6 +566,20 @@ void ViewerApp::writeDumpState(const std::string& path) const {
   j["clip"] = {{"enabled", params_.clip.enabled}, {"min", params_.clip.min}, {"max", params_.clip.max},
                {"layer", params_.clip.layer}, {"illuminated", params_.clip.illuminated}};
   j["step"] = params_.stepVoxels;
+  if (raycaster_) {
+    const gpu::BrickAtlasStats& st = raycaster_->atlas().stats();
+    j["atlas"] = {{"budget_setting", atlasBudget_.text()},
+                  {"budget_bytes", raycaster_->atlasBudget()},
+                  {"atlas_bytes", st.atlasBytes},
+                  {"active_bricks", st.activeBricks},
+                  {"bricks_at_level", st.bricksAtLevel},
+                  {"finest_level", st.finestLevel()},
+                  {"coarsest_level", st.coarsestLevel()},
+                  {"levels_loaded", static_cast<int>(pre_.scan() ? pre_.scan()->levels.size() : 0)},
+                  {"levels_available", raycaster_->atlas().levelsBuilt() - 1}};
+  } else {
+    j["atlas"] = {{"budget_setting", atlasBudget_.text()}};
+  }
   j["pores"] = pores_.pores().size();
   j["selected_pore"] = pores_.selectedId();
   j["errors"] = errors_;

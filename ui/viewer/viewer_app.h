@@ -15,6 +15,7 @@
 #include "gpu/gl_raycaster.h"
 #include "gpu/glfw_context.h"
 #include "gpu/render_params.h"
+#include "ui/panel/atlas_budget.h"
 #include "ui/panel/histogram_view.h"
 #include "ui/panel/hotkeys.h"
 #include "ui/panel/orbit_camera.h"
@@ -75,6 +76,8 @@ class ViewerApp {
   // render_panel.cpp: mode, quality, clip box, fps, background jobs.
   void drawRenderPanel();
   void drawJobs();
+  void drawAtlasBudget();  // the GPU atlas budget setting and what the atlas shows per level
+  void setAtlasBudget(const panel::AtlasBudgetSetting& budget);
 
   // tf1d_panel.cpp and tf2d_panel.cpp.
   void drawTf1dPanel();
@@ -119,6 +122,9 @@ class ViewerApp {
   // Rendering state.
   gpu::RenderParams params_;       // mode, step, quality, clip (width/height/camera set per frame)
   double coarseStep_ = 4.0;
+  panel::AtlasBudgetSetting atlasBudget_;  // applied to the raycaster at scan load and when changed
+  std::string atlasBudgetEdit_;            // the render panel's text field
+  bool renderDirty_ = false;               // render again although the frame's parameters did not change
   bool progressive_ = true;
   float renderScale_ = 1.0f;   // the view's resolution, a fraction of its pixels
   float movingScale_ = 0.5f;   // of that, while the camera moves
