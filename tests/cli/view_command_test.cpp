@@ -270,7 +270,8 @@ TEST_F(ViewCommand, ATinyAtlasBudgetShowsTheCachedCoarserLevel) {
     EXPECT_TRUE(state["errors"].empty()) << state["errors"].dump();
     const json& atlas = state["atlas"];
     EXPECT_EQ(atlas["budget_setting"], setting);
-    EXPECT_EQ(atlas["budget_bytes"].get<std::int64_t>(), static_cast<std::int64_t>(std::stod(setting) * 1048576));
+    EXPECT_EQ(atlas["budget_bytes"].get<std::int64_t>(), static_cast<std::int64_t>(std::llround(std::stod(setting) * 1048576)));
+    EXPECT_GE(state["frames"].get<int>(), 1);
     EXPECT_EQ(atlas["levels_loaded"].get<int>(), 1);  // 64^3: level 1 (32^3) is the only coarser one
     EXPECT_EQ(atlas["coarsest_level"].get<int>(), 1) << atlas.dump();
     EXPECT_EQ(atlas["finest_level"].get<int>(), 1) << atlas.dump();  // one slot: everything at level 1
@@ -281,22 +282,24 @@ TEST_F(ViewCommand, ATinyAtlasBudgetShowsTheCachedCoarserLevel) {
     const ctvdb::io::RgbImage image = ctvdb::io::readPng(shot);
     EXPECT_GT(nonBackgroundFraction(image, state["rects"]["view"]), 0.05);
   };
-  // From the command line.
-  ViewerRun r = runUnderXvfb(part + " --size 800x600 --atlas-budget-mb 0.05 --screenshot " + dir.file("a.png") +
-                                 " --dump-state " + dir.file("a.json"),
+  // From the command line; the session saved keeps it.
+  writeText(dir.file("save.txt"), "ui save-session " + dir.file("saved.json") + "\n");
+  ViewerRun r = runUnderXvfb(part + " --size 800x600 --atlas-budget-mb 0.05 --script " + dir.file("save.txt") +
+                                 " --screenshot " + dir.file("a.png") + " --dump-state " + dir.file("a.json"),
                              dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   check(dir.file("a.json"), dir.file("a.png"), "0.05");
   EXPECT_TRUE(std::filesystem::exists(part + ".ctvdb-cache")) << "the analysis was cached";
-  // From a session (which keeps it when saved again).
-  writeText(dir.file("s.json"), "{\"ctvdb-session\": 1, \"scan\": {\"path\": \"lod.mhd\"}, \"render\": {\"atlas_budget_mb\": 0.04}}");
-  writeText(dir.file("save.txt"), "ui save-session " + dir.file("saved.json") + "\n");
-  r = runUnderXvfb("--session " + dir.file("s.json") + " --size 800x600 --script " + dir.file("save.txt") +
-                       " --screenshot " + dir.file("b.png") + " --dump-state " + dir.file("b.json"),
+  json saved = readJson(dir.file("saved.json"));
+  EXPECT_EQ(saved["render"]["atlas_budget_mb"].get<double>(), 0.05);
+  // From a session.
+  saved["render"]["atlas_budget_mb"] = 0.04;
+  writeText(dir.file("s.json"), saved.dump(2));
+  r = runUnderXvfb("--session " + dir.file("s.json") + " --size 800x600 --screenshot " + dir.file("b.png") +
+                       " --dump-state " + dir.file("b.json"),
                    dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   check(dir.file("b.json"), dir.file("b.png"), "0.04");
-  EXPECT_EQ(readJson(dir.file("saved.json"))["render"]["atlas_budget_mb"].get<double>(), 0.04);
   // Without a budget setting: auto, the whole scan at level 0 (llvmpipe: 512 MiB).
   r = runUnderXvfb(part + " --size 800x600 --screenshot " + dir.file("c.png") + " --dump-state " + dir.file("c.json"), dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
