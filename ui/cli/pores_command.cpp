@@ -30,6 +30,7 @@ void runPores(const PoreArgs& a) {
   const sparse::Volume& volume = scan.chunks->header();
   io::ProgressBar progress(progressEnabled());
   const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, scanCache(a.scan), &progress);
+  if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
   if (a.threshold) s.features.thresholds[0] = *a.threshold;
@@ -62,6 +63,7 @@ void addPoresCommand(CLI::App& app) {
   auto a = std::make_shared<PoreArgs>();
   auto* cmd = app.add_subcommand("pores", "Find pores by feature size, measure them, and export .vdb / CSV / JSON");
   addScanOptions(*cmd, a->scan);
+  addLodOption(*cmd, a->scan);
   addMemoryBudgetOption(*cmd, a->scan);
   cmd->add_option("--vdb", a->vdb, "Write pore_id, feature_size (FloatGrids) and pores (BoolGrid)");
   cmd->add_option("--csv", a->csv, "Write one row per pore (see README for the columns)");
