@@ -93,6 +93,10 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat,
 Volume readVolumeVdb(const std::string& path) {
   initializeGrids();
   openvdb::GridBase::Ptr grid;
+  // Pages of the mapping that are touched (reading the topology passes every page of the file)
+  // would count in the resident set on top of the leaves loaded from them (an 8 GB scan's render
+  // peaked at 19 GB): a thread gives them back from the first read on, as long as the tree lives.
+  auto releaser = std::make_shared<MappedPageReleaser>(path, 50);
   try {
     openvdb::io::File file(path);
     // Delayed loading: the file is memory-mapped and a leaf's voxels are read when first touched
@@ -119,10 +123,8 @@ Volume readVolumeVdb(const std::string& path) {
   }
 
   auto impl = std::make_shared<Volume::Impl>();
-  // The touched pages of the mapping would count in the resident set on top of the leaves loaded
-  // from them (an 8 GB scan's render peaked at 19 GB): give them back while the tree lives.
   releaseMappedPages(path);
-  impl->keepAlive = std::make_shared<MappedPageReleaser>(path, 50);
+  impl->keepAlive = releaser;
   VolumeInfo& info = impl->info;
   if (readVolumeInfo(*grid, path, &info)) {
     impl->grid = grid;
