@@ -121,19 +121,9 @@ double lhQuantizationError(double vmin, double vmax) { return (vmax - vmin) / 13
 
 LhLeafRanges lhLeafRangesAtLevel(const LhPairVolume& coarse, int level, const std::array<std::int64_t, 3>& scanDims) {
   if (level == 0) return lhLeafRanges(coarse);
-  LhLeafRanges r;
-  r.leaves = leafGrid(scanDims);
-  const std::size_t n = static_cast<std::size_t>(r.leaves[0] * r.leaves[1] * r.leaves[2]);
-  r.firstMin.assign(n, kInf);
-  r.secondMin.assign(n, kInf);
-  r.firstMax.assign(n, -kInf);
-  r.secondMax.assign(n, -kInf);
+  LhLeafRanges r(leafGrid(scanDims));
   forEachLeafReach(scanDims, coarse.dims, level, true, [&](std::int64_t leaf, std::size_t v) {
-    const float a = coarse.values[2 * v], b = coarse.values[2 * v + 1];
-    r.firstMin[leaf] = std::min(r.firstMin[leaf], a);
-    r.firstMax[leaf] = std::max(r.firstMax[leaf], a);
-    r.secondMin[leaf] = std::min(r.secondMin[leaf], b);
-    r.secondMax[leaf] = std::max(r.secondMax[leaf], b);
+    r.add(leaf, coarse.values[2 * v], coarse.values[2 * v + 1]);
   });
   return r;
 }
@@ -141,21 +131,8 @@ LhLeafRanges lhLeafRangesAtLevel(const LhPairVolume& coarse, int level, const st
 SizeBinLeafRanges sizeBinLeafRangesAtLevel(const SizeBinVolume& coarse, int level,
                                            const std::array<std::int64_t, 3>& scanDims) {
   if (level == 0) return sizeBinLeafRanges(coarse);
-  SizeBinLeafRanges r;
-  r.leaves = leafGrid(scanDims);
-  const std::size_t n = static_cast<std::size_t>(r.leaves[0] * r.leaves[1] * r.leaves[2]);
-  r.binMin.assign(n, kInf);
-  r.binMax.assign(n, -kInf);
-  r.other.assign(n, 0.0f);
-  forEachLeafReach(scanDims, coarse.dims, level, false, [&](std::int64_t leaf, std::size_t v) {
-    const int b = coarse.bins[v];
-    if (b >= 1 && b <= 254) {
-      r.binMin[leaf] = std::min(r.binMin[leaf], float(b));
-      r.binMax[leaf] = std::max(r.binMax[leaf], float(b));
-    } else {
-      r.other[leaf] = 1.0f;
-    }
-  });
+  SizeBinLeafRanges r(leafGrid(scanDims));
+  forEachLeafReach(scanDims, coarse.dims, level, false, [&](std::int64_t leaf, std::size_t v) { r.add(leaf, coarse.bins[v]); });
   return r;
 }
 

@@ -46,40 +46,46 @@ void densityBins(float lo, float hi, double vmin, double vmax, int* x0, int* x1)
 
 }  // namespace
 
+LhLeafRanges::LhLeafRanges(const std::array<std::int64_t, 3>& grid) : leaves(grid) {
+  const std::size_t n = static_cast<std::size_t>(leaves[0] * leaves[1] * leaves[2]);
+  firstMin.assign(n, kInf);
+  secondMin.assign(n, kInf);
+  firstMax.assign(n, -kInf);
+  secondMax.assign(n, -kInf);
+}
+
+void LhLeafRanges::add(std::int64_t leaf, float first, float second) {
+  firstMin[leaf] = std::min(firstMin[leaf], first);
+  firstMax[leaf] = std::max(firstMax[leaf], first);
+  secondMin[leaf] = std::min(secondMin[leaf], second);
+  secondMax[leaf] = std::max(secondMax[leaf], second);
+}
+
+SizeBinLeafRanges::SizeBinLeafRanges(const std::array<std::int64_t, 3>& grid) : leaves(grid) {
+  const std::size_t n = static_cast<std::size_t>(leaves[0] * leaves[1] * leaves[2]);
+  binMin.assign(n, kInf);
+  binMax.assign(n, -kInf);
+  other.assign(n, 0.0f);
+}
+
+void SizeBinLeafRanges::add(std::int64_t leaf, int bin) {
+  if (bin >= 1 && bin <= 254) {
+    binMin[leaf] = std::min(binMin[leaf], float(bin));
+    binMax[leaf] = std::max(binMax[leaf], float(bin));
+  } else {
+    other[leaf] = 1.0f;
+  }
+}
+
 LhLeafRanges lhLeafRanges(const LhPairVolume& lh) {
-  LhLeafRanges r;
-  r.leaves = leafGrid(lh.dims);
-  const std::size_t n = static_cast<std::size_t>(r.leaves[0] * r.leaves[1] * r.leaves[2]);
-  r.firstMin.assign(n, kInf);
-  r.secondMin.assign(n, kInf);
-  r.firstMax.assign(n, -kInf);
-  r.secondMax.assign(n, -kInf);
-  forEachLeaf(lh.dims, r.leaves, [&](std::int64_t leaf, std::size_t v) {
-    const float a = lh.values[2 * v], b = lh.values[2 * v + 1];
-    r.firstMin[leaf] = std::min(r.firstMin[leaf], a);
-    r.firstMax[leaf] = std::max(r.firstMax[leaf], a);
-    r.secondMin[leaf] = std::min(r.secondMin[leaf], b);
-    r.secondMax[leaf] = std::max(r.secondMax[leaf], b);
-  });
+  LhLeafRanges r(leafGrid(lh.dims));
+  forEachLeaf(lh.dims, r.leaves, [&](std::int64_t leaf, std::size_t v) { r.add(leaf, lh.values[2 * v], lh.values[2 * v + 1]); });
   return r;
 }
 
 SizeBinLeafRanges sizeBinLeafRanges(const SizeBinVolume& bins) {
-  SizeBinLeafRanges r;
-  r.leaves = leafGrid(bins.dims);
-  const std::size_t n = static_cast<std::size_t>(r.leaves[0] * r.leaves[1] * r.leaves[2]);
-  r.binMin.assign(n, kInf);
-  r.binMax.assign(n, -kInf);
-  r.other.assign(n, 0.0f);
-  forEachLeaf(bins.dims, r.leaves, [&](std::int64_t leaf, std::size_t v) {
-    const int b = bins.bins[v];
-    if (b >= 1 && b <= 254) {
-      r.binMin[leaf] = std::min(r.binMin[leaf], float(b));
-      r.binMax[leaf] = std::max(r.binMax[leaf], float(b));
-    } else {
-      r.other[leaf] = 1.0f;
-    }
-  });
+  SizeBinLeafRanges r(leafGrid(bins.dims));
+  forEachLeaf(bins.dims, r.leaves, [&](std::int64_t leaf, std::size_t v) { r.add(leaf, bins.bins[v]); });
   return r;
 }
 

@@ -28,6 +28,9 @@ namespace ctvdb::gpu {
 struct LhLeafRanges {
   std::array<std::int64_t, 3> leaves{0, 0, 0};
   std::vector<float> firstMin, firstMax, secondMin, secondMax;
+  // Empty ranges (min > max) over `grid` leaves per axis; add() widens a leaf's ranges by one voxel's pair.
+  explicit LhLeafRanges(const std::array<std::int64_t, 3>& grid = {0, 0, 0});
+  void add(std::int64_t leaf, float first, float second);
 };
 LhLeafRanges lhLeafRanges(const LhPairVolume& lh);
 
@@ -37,6 +40,8 @@ struct SizeBinLeafRanges {
   std::array<std::int64_t, 3> leaves{0, 0, 0};
   std::vector<float> binMin, binMax;
   std::vector<float> other;  // 1: the leaf holds a voxel of bin 0 or 255
+  explicit SizeBinLeafRanges(const std::array<std::int64_t, 3>& grid = {0, 0, 0});
+  void add(std::int64_t leaf, int bin);
 };
 SizeBinLeafRanges sizeBinLeafRanges(const SizeBinVolume& bins);
 
