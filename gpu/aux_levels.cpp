@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace ctvdb::gpu {
 namespace {
@@ -70,7 +69,6 @@ void forEachLeafReach(const std::array<std::int64_t, 3>& scanDims, const std::ar
   });
 }
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
