@@ -69,7 +69,6 @@ void forEachLeafReach(const std::array<std::int64_t, 3>& scanDims, const std::ar
   });
 }
 
-
 }  // namespace
 
 LhPairVolume downsampleLhPair(const LhPairVolume& finer) {
