@@ -79,7 +79,9 @@ class SourceChunks : public ScanChunks {
     header.impl().info.sourceFormat = header_.info().sourceFormat;
     header.impl().info.minValue = header_.info().minValue;
     header.impl().info.maxValue = header_.info().maxValue;
-    header_ = header;
+    // In place: callers hold references to the header's info across window() calls.
+    header_.impl().grid = header.impl().grid;
+    header_.impl().info = header.info();
   }
 
   Volume window(std::int64_t z0, std::int64_t z1) override {
