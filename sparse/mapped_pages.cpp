@@ -55,17 +55,25 @@ MappedPageReleaser::~MappedPageReleaser() {
   releaseMappedPages(path_);
 }
 
-std::int64_t residentBytes() {
+namespace {
+
+// A "Name:   N kB" line of /proc/self/status, in bytes; 0 where it is missing.
+std::int64_t statusBytes(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) {
-      std::istringstream in(line.substr(6));
+    if (line.rfind(field + ":", 0) == 0) {
+      std::istringstream in(line.substr(field.size() + 1));
       std::int64_t kb = 0;
       in >> kb;
       return kb * 1024;
     }
   return 0;
 }
+
+}  // namespace
+
+std::int64_t residentBytes() { return statusBytes("VmRSS"); }
+std::int64_t residentFileBytes() { return statusBytes("RssFile"); }
 
 }  // namespace ctvdb::sparse

@@ -40,5 +40,8 @@ class MappedPageReleaser {
 
 // This process's resident set (VmRSS in /proc/self/status) in bytes, 0 where it cannot be told.
 std::int64_t residentBytes();
+// The file-backed part of it (RssFile): mapped files' pages, without the heap (whose size a
+// sanitizer's allocator changes at will).
+std::int64_t residentFileBytes();
 
 }  // namespace ctvdb::sparse

@@ -51,13 +51,13 @@ TEST(MappedPages, ReleaseGivesTouchedPagesBackAndKeepsTheData) {
   EXPECT_EQ(sparse::releaseMappedPages(path), 0);  // not mapped
   Mapping m(path);
   ASSERT_NE(m.data, MAP_FAILED);
-  const std::int64_t before = sparse::residentBytes();
+  const std::int64_t before = sparse::residentFileBytes();
   ASSERT_GT(before, 0);
   const std::uint64_t sum = m.touch();
-  const std::int64_t touched = sparse::residentBytes();
+  const std::int64_t touched = sparse::residentFileBytes();
   EXPECT_GT(touched - before, static_cast<std::int64_t>(kBytes) * 3 / 4);  // mapped pages count
   EXPECT_GE(sparse::releaseMappedPages(path), static_cast<std::int64_t>(kBytes));
-  const std::int64_t released = sparse::residentBytes();
+  const std::int64_t released = sparse::residentFileBytes();
   EXPECT_LT(released - before, static_cast<std::int64_t>(kBytes) / 8);
   EXPECT_EQ(m.touch(), sum);  // mapped again on the next touch, same bytes
 }
@@ -67,10 +67,10 @@ TEST(MappedPages, ReleaserGivesPagesBackWhenItEnds) {
   const std::string path = writeFile(dir);
   Mapping m(path);
   ASSERT_NE(m.data, MAP_FAILED);
-  const std::int64_t before = sparse::residentBytes();
+  const std::int64_t before = sparse::residentFileBytes();
   {
     sparse::MappedPageReleaser releaser(path, 1000);
     m.touch();
   }
-  EXPECT_LT(sparse::residentBytes() - before, static_cast<std::int64_t>(kBytes) / 8);
+  EXPECT_LT(sparse::residentFileBytes() - before, static_cast<std::int64_t>(kBytes) / 8);
 }
