@@ -10,7 +10,9 @@
 // `error: FILE: PROBLEM`, exit code 2), and an option the mode cannot use is an error, never
 // dropped. A frame that shows nothing (the clip box or the TF leaves no block visible) is written
 // with a warning that says why, and exits 0.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
