@@ -80,7 +80,9 @@ TEST(CtPhantom, LargePoreReadsDarkAndTheMaskMarksIt) {
   std::size_t labelled = 0;
   for (std::uint16_t m : mask) {
     labelled += m == big.group;
-    if (m) EXPECT_TRUE(std::any_of(pores.begin(), pores.end(), [m](const auto& q) { return q.group == m; }));
+    if (m) {
+      EXPECT_TRUE(std::any_of(pores.begin(), pores.end(), [m](const auto& q) { return q.group == m; }));
+    }
   }
   double groupVolume = 0;
   for (const auto& q : pores) groupVolume += q.group == big.group ? q.volumeVoxels : 0;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include "io/ct_phantom.h"
 #include "io/input_error.h"
 #include "io/phantom.h"
@@ -129,6 +131,8 @@ void addPhantomCommand(CLI::App& app) {
   addCtOptions(cmd, *ct);
   cmd->callback([out, options, dims, ct, noise, blur] {
     if (!dims->empty()) options->dims = {(*dims)[0], (*dims)[1], (*dims)[2]};
+    // The phantom's slab pool (std::threads in io/, which has no TBB) follows --threads, TBB's limit.
+    options->threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     std::vector<const char*> analytic;
     if (noise->count()) analytic.push_back("--noise");
     if (blur->count()) analytic.push_back("--blur");
@@ -137,9 +141,9 @@ void addPhantomCommand(CLI::App& app) {
       throw io::InputError(*out, (ct->mono ? std::string("--mono") : ct->given.front()) + " needs --ct");
     io::ProgressBar progress(io::progressEnabled());
     io::writePhantom(*out, *options, &progress);
-    std::fprintf(stderr, "wrote %s, its .raw and %s (%lldx%lldx%lld uint16, %d pores)\n", out->c_str(),
+    std::fprintf(stderr, "wrote %s, its .raw and %s (%lldx%lldx%lld uint16, %d pores; %d threads)\n", out->c_str(),
                  io::phantomTruthPath(*out).c_str(), (long long)options->dims[0], (long long)options->dims[1],
-                 (long long)options->dims[2], io::effectivePoreCount(*options));
+                 (long long)options->dims[2], io::effectivePoreCount(*options), options->threads);
   });
 }
 
