@@ -12,12 +12,14 @@ namespace ctvdb::sparse {
 namespace {
 
 constexpr std::uint8_t kFar = 0xFF;
-constexpr int kShell = 2;           // voxels of partial volume around the pore
+constexpr int kShell = 2;           // voxels around the pore that make it touch the boundary
+// The deficit (the volume and the significance) sums the pore and one voxel around it, which
+// holds the 0.5 surface of the blurred pore: on simulated CT reconstructions a second voxel
+// added more noise than volume (median volume error 5.9 % against 13.4 % at the noisiest level,
+// 4.1 % against 5.7 % at the quietest; `ctvdb bench pores-accuracy --seeds 3`).
+constexpr int kDeficitShell = 1;
 constexpr int kEdgeBand = 2;                // voxels next to the boundary left out of the ring's noise
 constexpr std::size_t kMinNoiseSamples = 60;  // ring voxels for a local noise estimate
-// The significance sums the pore and one voxel around it, where its deficit lies: the second
-// voxel of shell adds the volume's last few per cent and mostly noise.
-constexpr int kSignificanceShell = 1;
 constexpr int kRingMin = 3, kRingMax = 4;  // the background's ring around the seed
 constexpr int kMinInterior = 8;     // voxels of interior for a pore's own gas level
 
@@ -272,17 +274,16 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
 
   const std::vector<std::uint8_t> distPore = chebyshevDistance(w, m.voxels, kShell);
   m.exposedFaces = exposedFaces(w, distPore);
-  RunningMean deficit, shell, near;
+  RunningMean deficit, shell;
   for (std::size_t i = 0; i < w.values.size(); ++i) {
     if (distPore[i] <= kShell && w.role[i] == VoxelRole::Boundary) m.nearBoundary = true;
     const bool counted = w.role[i] == VoxelRole::Own || w.role[i] == VoxelRole::Material;
-    if (distPore[i] > kShell || !counted) continue;
+    if (distPore[i] > kDeficitShell || !counted) continue;
     deficit.add(background[i] - w.values[i]);
     shell.add(background[i]);
-    if (distPore[i] <= kSignificanceShell) near.add(background[i] - w.values[i]);
   }
   m.deficit = deficit.sum();
-  m.summedVoxels = near.count();
+  m.summedVoxels = deficit.count();
   m.shellLevel = shell.mean();
   // The local noise: the scan's (its tile's) or, where the ring around the candidate is noisier
   // (streaks next to a denser material), the ring's spread about the fitted background.
@@ -290,7 +291,7 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
   m.correlationVolume = std::max({1.0, levels.correlationVolume, fit.correlationVolume});
   const double sigma = std::max(m.localSigma, std::numeric_limits<double>::min());
   const double noise = sigma * std::sqrt(static_cast<double>(m.summedVoxels) * m.correlationVolume);
-  m.significance = near.sum() / noise;
+  m.significance = m.deficit / noise;
   m.cnr = (m.materialLevel - m.densityMean) / sigma;
   m.depth = deepest / sigma;
   if (m.significance >= levels.gasFractionFrom) {

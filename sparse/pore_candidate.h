@@ -10,8 +10,9 @@
 //   - the local threshold T(x) = G + f (B(x) - G) (f = 0.5, ISO-50, by default): the candidate's
 //     voxels are those below it within one voxel of the seed, connected to the seed's voxel
 //     deepest below it. None: the candidate is no pore at its local levels;
-//   - the partial-volume deficit D = sum (B - v) over those voxels and a 2-voxel shell (not the
-//     outside air, not other objects), so the volume is D / (B - G);
+//   - the partial-volume deficit D = sum (B - v) over those voxels and a 1-voxel shell (not the
+//     outside air, not other objects), where the blurred pore's 0.5 surface lies, so the volume
+//     is D / (B - G);
 //   - significance z = D / (sigma sqrt(|W| V_c)): the deficit over its noise, |W| the voxels summed,
 //     V_c the noise's correlation volume (sparse/noise_model.h), i.e. the mean depth below B over
 //     sigma, times the square root of the number of independent samples; sigma is the local noise:
@@ -68,7 +69,7 @@ struct CandidateMeasure {
   double shellLevel = 0;     // the background's mean over the deficit's voxels
   double gasLevel = 0, threshold = 0;  // threshold: the mean local threshold over the pore
   bool hasInterior = false;  // gasLevel is the seed's own interior
-  double deficit = 0;        // sum of (B - v) over the pore and its shell
+  double deficit = 0;        // sum of (B - v) over the pore and one voxel around it
   std::int64_t summedVoxels = 0;
   double significance = 0, cnr = 0;
   double depth = 0;  // the deepest voxel below the background, in sigma

@@ -144,8 +144,9 @@ TEST(PoreSearch, SurfaceNoiseDipIsNoPoreButAPoreAtItsDepthIs) {
   ASSERT_NE(p, nullptr);
   EXPECT_GT(p->significance, 5.0);  // well above the cut of 3
   // Under the surface the fitted background follows the part's edge, which takes a share of the
-  // pore's deficit: its volume reads low (README: Pores, near the surface).
-  EXPECT_GT(p->volumeVoxels, 0.35 * 4.0 / 3.0 * M_PI * 8);
+  // pore's deficit: its volume reads low (README: Pores, near the surface): here about a fifth,
+  // the deficit summing the pore and one voxel around it (sparse/pore_candidate.cpp).
+  EXPECT_GT(p->volumeVoxels, 0.15 * 4.0 / 3.0 * M_PI * 8);
   EXPECT_LT(p->volumeVoxels, 1.2 * 4.0 / 3.0 * M_PI * 8);
   EXPECT_TRUE(p->openToSurface) << "distance " << p->distanceToSurface << " volume " << p->volumeVoxels << " voxels " << p->voxels;
 }
