@@ -43,7 +43,6 @@ PoreSettings derivePoreSettings(const Histograms& histograms, std::int64_t voxel
 }
 
 void setPoreThreshold(PoreSettings& s, double threshold) {
-  s.features.thresholds[0] = threshold;
   const double A = s.levels.peaks[0], M = s.levels.peaks[s.levels.mainMaterial];
   if (M > A) s.pores.isoFraction = std::clamp((threshold - A) / (M - A), 0.02, 0.98);
 }

@@ -31,8 +31,12 @@ struct PoreSettings {
 // scan, whichever is larger.
 PoreSettings derivePoreSettings(const Histograms& histograms, std::int64_t voxelCount);
 
-// --threshold: the candidates' threshold, and the local threshold's fraction of the way from
-// the gas level to the local material level, (T - air) / (material - air).
+// --threshold: the pores' surface, as its fraction of the way from the gas level to the local
+// material level, (T - air) / (material - air); each candidate is measured at that local
+// threshold. The candidates themselves stay those of the derived threshold, and so does the
+// empirical null: a threshold moved by 5 % of the gap changes porosity by under 0.5 % and the
+// count by under 5 % at all but the noisiest simulated level (README: Validation), where a
+// threshold that also moved the candidates raised the derived cut with the noise it let in.
 void setPoreThreshold(PoreSettings& settings, double threshold);
 
 }  // namespace ctvdb::sparse

@@ -51,7 +51,7 @@ def add_scan_options(p: argparse.ArgumentParser) -> None:
 
 def add_pore_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("pore options (as for ctvdb pores)")
-    g.add_argument("--threshold", type=float, help="Pore threshold, a value as read (default: midway between air and material)")
+    g.add_argument("--threshold", type=float, help="The pores' surface, a value as read: measured at the same fraction of the local gas-material gap (default: midway, ISO 50 %%); candidates are found at the derived threshold")
     g.add_argument("--min-pore-voxels", type=positive_int, metavar="N",
                    help="Smaller regions stay untagged (default: from the noise level)")
     g.add_argument("--max-pore-voxels", type=positive_int, metavar="N",

@@ -295,3 +295,24 @@ TEST(Pores, AnisotropicSpacingScalesVolumeAndCentroid) {
   }
   EXPECT_NE(q.surfaceArea, p.surfaceArea);
 }
+
+// --threshold moves the surface each pore is measured at (the local ISO fraction), not the
+// candidates: the derived candidate threshold, and so the candidates and the null, stay.
+TEST(PoreDefaults, GivenThresholdSetsTheLocalIsoFractionNotTheCandidates) {
+  io::PhantomOptions o;
+  o.dims = {64, 64, 64};
+  io::PhantomSource source(o);
+  const sparse::Volume v = sparse::ingest(source);
+  const sparse::ScanAnalysis an = sparse::analyzeScan(v, sparse::ScanCache(false));
+  const sparse::PoreSettings derived = sparse::derivePoreSettings(an.histograms, v.scan().voxelCount());
+  ASSERT_FALSE(derived.features.thresholds.empty());
+  const double A = derived.levels.peaks[0], M = derived.levels.peaks[derived.levels.mainMaterial];
+  ASSERT_GT(M, A);
+  sparse::PoreSettings moved = derived;
+  sparse::setPoreThreshold(moved, A + 0.6 * (M - A));
+  EXPECT_EQ(moved.features.thresholds, derived.features.thresholds);
+  EXPECT_NEAR(moved.pores.isoFraction, 0.6, 1e-12);
+  EXPECT_NEAR(derived.pores.isoFraction, 0.5, 1e-12);
+  sparse::setPoreThreshold(moved, A - (M - A));  // below the air: clamped, never a negative fraction
+  EXPECT_NEAR(moved.pores.isoFraction, 0.02, 1e-12);
+}
