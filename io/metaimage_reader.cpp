@@ -1,14 +1,19 @@
 // MetaImage (.mhd / .mha) reader. The header is "Key = Value" lines ending with ElementDataFile;
 // keys are matched case-insensitively (ITK writes them CamelCase, some tools do not).
 //
-// Orientation: TransformMatrix / Rotation / Orientation are parsed (so malformed numbers are
-// reported) but a non-identity matrix is accepted and ignored: ctvdb grids are axis-aligned, the
-// voxels are still read correctly and only the rotation is dropped.
+// Orientation: TransformMatrix (or Rotation / Orientation) is applied where it flips axes (a
+// diagonal of +-1): the flipped axes are read in reverse, so each voxel keeps its world position
+// (as ITK reads it). A matrix that permutes axes or rotates is refused: ctvdb grids are
+// axis-aligned, and reading the voxels as stored would mirror or turn the part silently. (VTK
+// 9.1's vtkMetaImageReader ignores the matrix: it gives the voxels as stored.) A flipped z is
+// refused for compressed data, which cannot be streamed backwards.
 #include "io/metaimage_reader.h"
 
+#include <cmath>
 #include <map>
 #include <optional>
 
+#include "io/flip_source.h"
 #include "io/header_text.h"
 #include "io/input_error.h"
 #include "io/raw_reader.h"
@@ -116,18 +121,38 @@ ScanInfo scanInfo(const std::string& path, const MetaHeader& h) {
       info.origin = vector3(path, h, key, n, 0.0);
       break;
     }
-  for (const char* key : {"transformmatrix", "rotation", "orientation"})
-    if (const auto* m = h.find(key)) parseDoubles(path, h.name(key), *m, static_cast<std::size_t>(n * n));
   validateScanInfo(path, info);
   return info;
 }
 
-Payload payload(const std::string& path, const MetaHeader& h) {
+// The axes the direction matrix flips; throws for a permutation or a rotation.
+std::array<bool, 3> flippedAxes(const std::string& path, const MetaHeader& h, int n) {
+  std::array<bool, 3> flip{false, false, false};
+  for (const char* key : {"transformmatrix", "rotation", "orientation"}) {
+    const auto* m = h.find(key);
+    if (!m) continue;
+    const auto v = parseDoubles(path, h.name(key), *m, static_cast<std::size_t>(n * n));
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) {
+        const double e = v[static_cast<std::size_t>(r * n + c)];
+        const bool ok = r == c ? std::abs(std::abs(e) - 1.0) < 1e-6 : std::abs(e) < 1e-6;
+        if (!ok)
+          throw InputError(path, h.name(key) + " " + *m + " permutes or rotates the axes: ctvdb reads axis-aligned "
+                                 "grids and applies only axis flips (a diagonal of 1 and -1); resample the scan first");
+      }
+    for (int a = 0; a < n; ++a) flip[static_cast<std::size_t>(a)] = v[static_cast<std::size_t>(a * n + a)] < 0;
+    return flip;
+  }
+  return flip;
+}
+
+Payload payload(const std::string& path, const MetaHeader& h, std::optional<Endian> endian) {
   Payload p;
   if (const auto* b = h.find("binarydata"); b && !parseBool(path, h.name("binarydata"), *b))
     throw InputError(path, "ASCII voxel data (BinaryData False) is not supported");
   for (const char* key : {"binarydatabyteordermsb", "elementbyteordermsb"})
     if (const auto* v = h.find(key); v && parseBool(path, h.name(key), *v)) p.endian = Endian::Big;
+  if (endian) p.endian = *endian;
   if (const auto* c = h.find("compresseddata")) p.compressed = parseBool(path, h.name("compresseddata"), *c);
   if (const auto* s = h.find("compresseddatasize")) {
     p.compressedSize = parseInt(path, h.name("compresseddatasize"), *s);
@@ -183,8 +208,7 @@ std::int64_t listFileDims(const std::string& path, const std::vector<std::string
   throw InputError(path, "ElementDataFile: LIST " + words[at] + ": expected 2D or 3D");
 }
 
-SliceSourcePtr openData(const std::string& path, const MetaHeader& h, const ScanInfo& info) {
-  const Payload p = payload(path, h);
+SliceSourcePtr openData(const std::string& path, const MetaHeader& h, const ScanInfo& info, const Payload& p) {
   const std::string& value = *h.find("elementdatafile");
   const auto words = header::splitWords(value);
   if (words.empty()) throw InputError(path, "ElementDataFile is empty");
@@ -207,10 +231,15 @@ SliceSourcePtr openData(const std::string& path, const MetaHeader& h, const Scan
 
 }  // namespace
 
-SliceSourcePtr openMetaImage(const std::string& path) {
+SliceSourcePtr openMetaImage(const std::string& path, std::optional<Endian> endian) {
   const MetaHeader h = readHeader(path);
   const ScanInfo info = scanInfo(path, h);
-  return openData(path, h, info);
+  const Payload p = payload(path, h, endian);
+  const int n = static_cast<int>(parseInt(path, "NDims", *h.find("ndims")));
+  const std::array<bool, 3> flip = flippedAxes(path, h, n);
+  if (flip[2] && p.compressed)
+    throw InputError(path, "TransformMatrix flips z in compressed data, which cannot be read backwards; decompress it first");
+  return flipAxes(openData(path, h, info, p), flip);
 }
 
 }  // namespace ctvdb::io

@@ -4,6 +4,8 @@
 // rotation is dropped (ctvdb grids are axis-aligned).
 #include "io/nrrd_reader.h"
 
+#include <optional>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -174,12 +176,13 @@ struct Payload {
   std::int64_t lineSkip = 0;
 };
 
-Payload payload(const std::string& path, const NrrdHeader& h, const ScanInfo& info) {
+Payload payload(const std::string& path, const NrrdHeader& h, const ScanInfo& info, std::optional<Endian> endian) {
   Payload p;
   const std::string encoding = toLower(required(path, h, "encoding"));
   if (encoding == "gzip" || encoding == "gz") p.gzip = true;
   else if (encoding != "raw") throw InputError(path, "unsupported encoding '" + encoding + "' (supported: raw, gzip)");
-  if (bytesPerVoxel(info.type) > 1) {
+  if (endian) p.endian = *endian;
+  else if (bytesPerVoxel(info.type) > 1) {
     const std::string* e = h.find("endian");
     if (!e) throw InputError(path, std::string("missing field 'endian' (needed for type ") + toString(info.type) + ")");
     if (toLower(*e) == "big") p.endian = Endian::Big;
@@ -240,8 +243,8 @@ SliceSourcePtr openFileList(const std::string& path, const ScanInfo& info, const
   return openSlabFiles(path, info, files, open);
 }
 
-SliceSourcePtr openData(const std::string& path, const NrrdHeader& h, const ScanInfo& info) {
-  const Payload p = payload(path, h, info);
+SliceSourcePtr openData(const std::string& path, const NrrdHeader& h, const ScanInfo& info, std::optional<Endian> endian) {
+  const Payload p = payload(path, h, info, endian);
   const std::int64_t dim = parseInt(path, "dimension", *h.find("dimension"));
   const std::string* dataFile = h.find("data file");
   if (!dataFile) return openPayload(path, path, info, p, h.dataOffset);
@@ -263,10 +266,10 @@ SliceSourcePtr openData(const std::string& path, const NrrdHeader& h, const Scan
 
 }  // namespace
 
-SliceSourcePtr openNrrd(const std::string& path) {
+SliceSourcePtr openNrrd(const std::string& path, std::optional<Endian> endian) {
   const NrrdHeader h = readHeader(path);
   const ScanInfo info = scanInfo(path, h);
-  return openData(path, h, info);
+  return openData(path, h, info, endian);
 }
 
 }  // namespace ctvdb::io

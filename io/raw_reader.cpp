@@ -85,9 +85,13 @@ SliceSourcePtr openRawData(const std::string& dataFile, const ScanInfo& info, st
   const std::int64_t have = static_cast<std::int64_t>(st.st_size);
   const std::string what = dimsString(info.dims) + " " + toString(info.type) +
                            (headerBytes ? " after a " + std::to_string(headerBytes) + "-byte header" : "");
-  if (have < need)
-    throw InputError(dataFile, "truncated data: " + what + " needs " + std::to_string(need) + " bytes, the file has " +
-                                   std::to_string(have));
+  if (have < need) {
+    const std::string sizes = what + " needs " + std::to_string(need) + " bytes, the file has " + std::to_string(have);
+    // Named by the header that described it: "big.mhd: data file w.raw is truncated: ...".
+    if (header != dataFile)
+      throw InputError(header, "data file " + dataFile.substr(dataFile.find_last_of('/') + 1) + " is truncated: " + sizes);
+    throw InputError(dataFile, "truncated data: " + sizes);
+  }
   if (exactSize && have > need)
     throw InputError(dataFile, "header and data sizes disagree: " + what + " needs " + std::to_string(need) +
                                    " bytes, the file has " + std::to_string(have));

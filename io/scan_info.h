@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "io/source_metadata.h"
 #include "io/voxel_type.h"
 
 namespace ctvdb::io {
@@ -14,6 +15,9 @@ struct ScanInfo {
   std::array<double, 3> spacing{1.0, 1.0, 1.0};  // world units per voxel
   std::array<double, 3> origin{0.0, 0.0, 0.0};   // world position of voxel (0,0,0)'s centre
   std::string units = "mm";
+  // "" or how the voxels were cut from the file ("crop 10 0 0 99 63 63, downsample 2"; io/subvolume.h).
+  std::string subvolume;
+  SourceMetadata source;  // what the scanner's software recorded (io/source_metadata.h)
 
   std::int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
   std::int64_t sliceVoxels() const { return dims[0] * dims[1]; }

@@ -366,7 +366,13 @@ SliceSourcePtr openTiffStack(const std::string& path) {
   } else {
     files.push_back(path);
   }
-  auto source = std::make_unique<TiffStackSource>(path);
+  return openTiffFiles(path, files);
+}
+
+SliceSourcePtr openTiffFiles(const std::string& label, const std::vector<std::string>& files) {
+  installTiffHandlers();
+  if (files.empty()) throw InputError(label, "no TIFF slices");
+  auto source = std::make_unique<TiffStackSource>(label);
   source->scan(files);
   return source;
 }

@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "io/ini_keys.h"
 #include "io/input_error.h"
 #include "io/raw_reader.h"
 
@@ -24,61 +25,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Real headers are a few KB; anything this big is not a header.
-constexpr std::uintmax_t kMaxHeaderBytes = 16u << 20;
+using ini::find;
+using Keys = ini::Keys;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-using Keys = std::map<std::string, std::string>;  // "section/key" (lower case) -> value
-
-std::string readHeaderText(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path, "no such file");
-  if (fs::file_size(path, ec) > kMaxHeaderBytes) throw InputError(path, "not a VGI header: the file is too large");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) throw InputError(path, "cannot read the file");
-  std::string text = ss.str();
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 byte order mark
-  if (text.find('\0') != std::string::npos) throw InputError(path, "not a VGI header: binary data");
-  return text;
-}
-
-Keys parseKeys(const std::string& text) {
-  Keys keys;
-  std::istringstream lines(text);
-  std::string line, section;
-  while (std::getline(lines, line)) {
-    line = trim(line);
-    if (line.empty() || line[0] == ';' || line[0] == '#') continue;
-    if (line.front() == '{') continue;  // a {volume1} block: sections below belong to it
-    if (line.front() == '[' && line.back() == ']') {
-      section = lower(trim(line.substr(1, line.size() - 2)));
-      continue;
-    }
-    const auto eq = line.find('=');
-    if (eq == std::string::npos) continue;
-    keys.emplace(section + "/" + lower(trim(line.substr(0, eq))), trim(line.substr(eq + 1)));
-  }
-  return keys;
-}
-
-const std::string* find(const Keys& keys, std::initializer_list<const char*> names) {
-  for (const char* name : names) {
-    const auto it = keys.find(name);
-    if (it != keys.end()) return &it->second;
-  }
-  return nullptr;
 }
 
 // Whitespace-separated numbers; false unless every token parses.
@@ -185,8 +137,8 @@ std::string findDataFile(const std::string& vgi, const Keys& keys) {
 
 }  // namespace
 
-SliceSourcePtr openVgi(const std::string& path) {
-  const Keys keys = parseKeys(readHeaderText(path));
+SliceSourcePtr openVgi(const std::string& path, std::optional<Endian> endian) {
+  const Keys keys = ini::parseKeys(ini::readHeaderText(path, "VGI"));
   if (keys.empty()) throw InputError(path, "not a VGI header: no \"key = value\" lines");
   ScanInfo info;
   info.dims = parseSize(path, keys);
@@ -200,7 +152,7 @@ SliceSourcePtr openVgi(const std::string& path) {
   const std::int64_t skip = parseSkipHeader(path, keys);
   const std::string data = findDataFile(path, keys);
   // A file with a vendor header may carry a trailer too, so only headerless data must match exactly.
-  return openRawData(data, info, skip, parseEndian(keys), /*exactSize=*/skip == 0, path);
+  return openRawData(data, info, skip, endian ? *endian : parseEndian(keys), /*exactSize=*/skip == 0, path);
 }
 
 }  // namespace ctvdb::io

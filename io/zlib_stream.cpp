@@ -171,24 +171,29 @@ class CompressedSource final : public SliceSource {
 
 class SlabFilesSource final : public SliceSource {
  public:
-  SlabFilesSource(std::string header, ScanInfo info, std::vector<std::string> files, SlabOpener open)
-      : header_(std::move(header)), info_(info), files_(std::move(files)), open_(std::move(open)) {
-    slabInfo_ = info_;
-    slabInfo_.dims[2] = info_.dims[2] / static_cast<std::int64_t>(files_.size());
+  SlabFilesSource(std::string header, ScanInfo info, std::vector<std::string> files, std::vector<std::int64_t> counts,
+                  SlabOpener open)
+      : header_(std::move(header)), info_(info), files_(std::move(files)), counts_(std::move(counts)), open_(std::move(open)) {
+    std::int64_t z = 0;
+    for (const std::int64_t c : counts_) {
+      starts_.push_back(z);
+      z += c;
+    }
   }
   const ScanInfo& info() const override { return info_; }
   const std::string& path() const override { return header_; }
 
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
     auto* out = static_cast<unsigned char*>(dst);
-    const std::int64_t perFile = slabInfo_.dims[2];
     while (count > 0) {
-      const std::size_t index = static_cast<std::size_t>(z0 / perFile);
-      const std::int64_t local = z0 % perFile;
-      const std::int64_t n = std::min(count, perFile - local);
+      const auto index = static_cast<std::size_t>(std::upper_bound(starts_.begin(), starts_.end(), z0) - starts_.begin() - 1);
+      const std::int64_t local = z0 - starts_[index];
+      const std::int64_t n = std::min(count, counts_[index] - local);
       if (!current_ || index != currentIndex_) {
         current_.reset();  // close the previous file first: only one is open at a time
-        current_ = open_(files_[index], slabInfo_);
+        ScanInfo slab = info_;
+        slab.dims[2] = counts_[index];
+        current_ = open_(files_[index], slab);
         currentIndex_ = index;
       }
       current_->readSlices(local, n, out);
@@ -200,8 +205,9 @@ class SlabFilesSource final : public SliceSource {
 
  private:
   std::string header_;
-  ScanInfo info_, slabInfo_;
+  ScanInfo info_;
   std::vector<std::string> files_;
+  std::vector<std::int64_t> counts_, starts_;
   SlabOpener open_;
   SliceSourcePtr current_;
   std::size_t currentIndex_ = 0;
@@ -224,8 +230,23 @@ SliceSourcePtr openSlabFiles(const std::string& header, const ScanInfo& info, co
   if (info.dims[2] % count != 0)
     throw InputError(header, "header and data sizes disagree: " + std::to_string(count) + " data files cannot split " +
                                  std::to_string(info.dims[2]) + " slices evenly");
+  return openSlabFiles(header, info, files, std::vector<std::int64_t>(files.size(), info.dims[2] / count), std::move(open));
+}
+
+SliceSourcePtr openSlabFiles(const std::string& header, const ScanInfo& info, const std::vector<std::string>& files,
+                             const std::vector<std::int64_t>& slices, SlabOpener open) {
+  validateScanInfo(header, info);
+  if (files.empty()) throw InputError(header, "the data file list is empty");
+  std::int64_t total = 0;
+  for (const std::int64_t n : slices) {
+    if (n <= 0) throw InputError(header, "a data file of " + std::to_string(n) + " slices");
+    if (__builtin_add_overflow(total, n, &total)) throw InputError(header, "the data files' slice counts overflow");
+  }
+  if (slices.size() != files.size() || total != info.dims[2])
+    throw InputError(header, "header and data sizes disagree: the data files hold " + std::to_string(total) +
+                                 " slices, the scan has " + std::to_string(info.dims[2]));
   for (const auto& f : files) header::fileSize(f);  // a missing file is an error now, not halfway through
-  return std::make_unique<SlabFilesSource>(header, info, files, std::move(open));
+  return std::make_unique<SlabFilesSource>(header, info, files, slices, std::move(open));
 }
 
 }  // namespace ctvdb::io

@@ -66,5 +66,8 @@ using SlabOpener = std::function<SliceSourcePtr(const std::string& file, const S
 // opened only when its slices are read, so only one file is open at a time.
 SliceSourcePtr openSlabFiles(const std::string& header, const ScanInfo& info, const std::vector<std::string>& files,
                              SlabOpener open);
+// The same with `slices[i]` slices in files[i] (they must add up to info.dims[2]).
+SliceSourcePtr openSlabFiles(const std::string& header, const ScanInfo& info, const std::vector<std::string>& files,
+                             const std::vector<std::int64_t>& slices, SlabOpener open);
 
 }  // namespace ctvdb::io

@@ -26,7 +26,18 @@ nlohmann::json lodLevelsJson(const Volume& v, const ScanCache& cache) {
   return levels;
 }
 
-nlohmann::json scanInfoJson(const Volume& v) {
+nlohmann::json sourceJson(const io::SourceMetadata& source, bool showPersonal) {
+  nlohmann::json j = nlohmann::json::object();
+  std::vector<std::string> hidden;
+  for (const auto& f : source.fields) {
+    if (f.personal && !showPersonal) hidden.push_back(f.key);
+    else j[f.key] = f.value;
+  }
+  if (!hidden.empty()) j["hidden_personal_fields"] = hidden;
+  return j;
+}
+
+nlohmann::json scanInfoJson(const Volume& v, bool showPersonal) {
   const auto& info = v.info();
   const auto& s = info.scan;
   nlohmann::json j;
@@ -39,6 +50,8 @@ nlohmann::json scanInfoJson(const Volume& v) {
   j["spacing"] = {s.spacing[0], s.spacing[1], s.spacing[2]};
   j["origin"] = {s.origin[0], s.origin[1], s.origin[2]};
   j["units"] = s.units;
+  if (!s.subvolume.empty()) j["subvolume"] = s.subvolume;
+  j["source"] = sourceJson(s.source, showPersonal);
   j["min"] = info.minValue;
   j["max"] = info.maxValue;
   j["background"] = v.background();

@@ -32,6 +32,10 @@ void addMetadata(openvdb::GridBase& grid, const VolumeInfo& info, bool asFloat) 
                   openvdb::DoubleMetadata(info.airBelow ? *info.airBelow : std::nan("")));
   grid.insertMeta("units", openvdb::StringMetadata(s.units));
   grid.insertMeta("ctvdb_source", openvdb::StringMetadata(info.sourcePath));
+  if (!s.subvolume.empty()) grid.insertMeta("ctvdb_subvolume", openvdb::StringMetadata(s.subvolume));
+  // The scanner's metadata, one "ctvdb_meta_KEY" string each; personal fields are not written.
+  for (const auto& f : s.source.fields)
+    if (!f.personal) grid.insertMeta("ctvdb_meta_" + f.key, openvdb::StringMetadata(f.value));
 }
 
 template <typename T>
@@ -73,6 +77,10 @@ bool readVolumeInfo(const openvdb::GridBase& grid, const std::string& path, Volu
   const double air = metaOr<double>(grid, "ctvdb_lossy_air_below", std::nan(""));
   if (!std::isnan(air)) info.airBelow = air;
   info.contentHash = std::stoull(metaOr<std::string>(grid, "ctvdb_content_hash", "0"));
+  info.scan.subvolume = metaOr<std::string>(grid, "ctvdb_subvolume", "");
+  for (auto it = grid.beginMeta(); it != grid.endMeta(); ++it)
+    if (it->first.rfind("ctvdb_meta_", 0) == 0 && it->second->typeName() == openvdb::StringMetadata::staticTypeName())
+      info.scan.source.set(it->first.substr(11), it->second->str());
   io::validateScanInfo(path, info.scan);
   return true;
 }

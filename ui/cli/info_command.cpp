@@ -30,7 +30,16 @@ void printLevels(const sparse::Volume& v, const sparse::ScanCache& cache) {
   std::printf("levels       %s (GL levels of detail, bricks of 32^3)\n", line.c_str());
 }
 
-void printHuman(const sparse::Volume& v) {
+void printSource(const io::SourceMetadata& source, bool showPersonal) {
+  int hidden = 0;
+  for (const auto& f : source.fields) {
+    if (f.personal && !showPersonal) ++hidden;
+    else std::printf("source       %s: %s\n", f.key.c_str(), f.value.c_str());
+  }
+  if (hidden) std::printf("source       %d personal fields hidden (--show-personal shows them)\n", hidden);
+}
+
+void printHuman(const sparse::Volume& v, bool showPersonal) {
   const auto& info = v.info();
   const auto& s = info.scan;
   std::printf("scan         %s (%s)\n", info.sourcePath.c_str(), info.sourceFormat.c_str());
@@ -40,6 +49,7 @@ void printHuman(const sparse::Volume& v) {
   if (info.offset != 0) std::printf(" with offset %+g (lossless)", info.offset);
   std::printf("\nspacing      %g %g %g %s\n", s.spacing[0], s.spacing[1], s.spacing[2], s.units.c_str());
   std::printf("origin       %g %g %g\n", s.origin[0], s.origin[1], s.origin[2]);
+  if (!s.subvolume.empty()) std::printf("subvolume    %s\n", s.subvolume.c_str());
   std::printf("values       %g .. %g (background %g)\n", info.minValue, info.maxValue, v.background());
   std::printf("blocks       %lld of 8^3: %lld leaves, %lld constant tiles, %lld background\n", (long long)v.blockCount(),
               (long long)v.leafCount(), (long long)v.tileBlockCount(),
@@ -51,6 +61,7 @@ void printHuman(const sparse::Volume& v) {
     std::printf("LOSSY        quantized to uint16 in steps of %.6g: largest error %.6g (--quantize)\n", info.scale,
                 *info.quantizationError);
   if (!v.lossy()) std::printf("lossless     yes\n");
+  printSource(s.source, showPersonal);
 }
 
 }  // namespace
@@ -60,16 +71,19 @@ void addInfoCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("info", "Print a scan's dims, type, spacing, value range, leaves and memory");
   addScanOptions(*cmd, *args);
+  auto personal = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print one JSON object");
-  cmd->callback([args, json] {
+  cmd->add_flag("--show-personal", *personal,
+                "Show the personal fields of the source metadata (DICOM patient name, ID, birth date, operators)");
+  cmd->callback([args, json, personal] {
     const sparse::Volume v = sparse::loadVolume(*args);
     const sparse::ScanCache cache = sparse::scanCache(*args);
     if (*json) {
-      nlohmann::json j = sparse::scanInfoJson(v);
+      nlohmann::json j = sparse::scanInfoJson(v, *personal);
       j["levels"] = sparse::lodLevelsJson(v, cache);
       std::cout << j.dump(2) << std::endl;
     } else {
-      printHuman(v);
+      printHuman(v, *personal);
       printLevels(v, cache);
     }
   });
