@@ -63,6 +63,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # FFTW's own CMake config in Debian 12 is broken (a missing FFTW3LibraryDepends.cmake): pkg-config.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# File formats (issue 17): DICOM/DICONDE through DCMTK (README: why DCMTK), VGSTUDIO .vgl project
+# XML through libxml2, SkyScan BMP/PNG/JPEG slices through stb_image (Debian's libstb).
+find_package(DCMTK CONFIG REQUIRED)
+find_package(LibXml2 REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_compile_definitions(CTVDB_VERSION="${PROJECT_VERSION}")
 
@@ -72,7 +77,8 @@ add_library(ctvdb_io STATIC ${CTVDB_IO_SOURCES})
 target_include_directories(ctvdb_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctvdb_io PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE ZLIB::ZLIB TIFF::TIFF PNG::PNG PkgConfig::XXHASH OpenVDB::openvdb TBB::tbb
-                              PkgConfig::FFTW3)
+                              PkgConfig::FFTW3 DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls LibXml2::LibXml2
+                              PkgConfig::STB)
 
 # sparse/: OpenVDB trees and the parallel algorithms on them.
 file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
@@ -166,7 +172,8 @@ if(CTVDB_BUILD_TESTS)
   file(GLOB CTVDB_IO_TESTS CONFIGURE_DEPENDS tests/io/*_test.cpp)
   add_executable(ctvdb_io_tests ${CTVDB_IO_TESTS} tests/test_support.cpp)
   target_link_libraries(ctvdb_io_tests PRIVATE ctvdb_io GTest::gtest_main TIFF::TIFF ZLIB::ZLIB)
-  target_compile_definitions(ctvdb_io_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  target_compile_definitions(ctvdb_io_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+                             CTVDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(ctvdb_io_tests DISCOVERY_TIMEOUT 60)
 
   file(GLOB CTVDB_SPARSE_TESTS CONFIGURE_DEPENDS tests/sparse/*_test.cpp)
