@@ -14,9 +14,11 @@ Volume loadScan(const std::string& path, const LoadOptions& options, io::Interru
   if (format == io::ScanFormat::Vdb) {
     if (options.ingest.airBelow || options.ingest.quantize)
       throw io::InputError(path, "--air and --quantize apply when a scan is read, not to a .vdb file");
+    if (options.source.subvolume.active() || options.source.spacing || options.source.origin)
+      throw io::InputError(path, "--crop, --downsample, --spacing and --origin apply when a scan is read, not to a .vdb file");
     return readVolumeVdb(path);
   }
-  io::SliceSourcePtr source = io::openScan(path, options.raw);
+  io::SliceSourcePtr source = io::openScan(path, options.raw, options.source);
   Volume volume = ingest(*source, options.ingest, progress);
   volume.impl().info.sourcePath = path;  // the file the user named, not a header's data file
   volume.impl().info.sourceFormat = io::toString(format == io::ScanFormat::Unknown ? io::ScanFormat::Raw : format);

@@ -3,6 +3,7 @@
 #pragma once
 #include <string>
 
+#include "io/open_scan.h"
 #include "io/progress.h"
 #include "io/raw_reader.h"
 #include "sparse/ingest.h"
@@ -12,8 +13,9 @@
 namespace ctvdb::sparse {
 
 struct LoadOptions {
-  io::RawOptions raw;      // for headerless raw files
+  io::RawOptions raw;        // for headerless raw files
   IngestOptions ingest;
+  io::SourceOptions source;  // --spacing, --origin, --endian, --series, crop and downsample (io/open_scan.h)
 };
 
 // Throws io::InputError naming the file and the problem.

@@ -24,12 +24,16 @@ namespace {
 constexpr char kMagic[8] = {'C', 'T', 'V', 'D', 'B', 'A', 'N', '1'};
 constexpr std::uint64_t kFormatVersion = 1;
 
+// The subvolume (--crop, --downsample) is part of the key: its voxels are already in the
+// content hash, and its description keeps the caches of two cuts of one file apart.
 std::uint64_t cacheKey(const Volume& volume) {
   const VolumeInfo& info = volume.info();
   struct {
     std::uint64_t content, version;
     double spacing[3];
-  } key{info.contentHash, kFormatVersion, {info.scan.spacing[0], info.scan.spacing[1], info.scan.spacing[2]}};
+    std::uint64_t subvolume;
+  } key{info.contentHash, kFormatVersion, {info.scan.spacing[0], info.scan.spacing[1], info.scan.spacing[2]},
+        XXH3_64bits(info.scan.subvolume.data(), info.scan.subvolume.size())};
   return XXH3_64bits(&key, sizeof(key));
 }
 
@@ -135,7 +139,11 @@ std::optional<ScanAnalysis> parseAnalysis(const Volume& volume, const std::strin
 std::string ScanCache::besidePath(const Volume& volume) {
   std::string p = volume.info().sourcePath;
   while (p.size() > 1 && p.back() == '/') p.pop_back();
-  return p + ".ctvdb-cache";
+  const std::string& sub = volume.info().scan.subvolume;
+  if (sub.empty()) return p + ".ctvdb-cache";
+  char tag[24];  // a cut of the file (--crop, --downsample) has a cache of its own
+  std::snprintf(tag, sizeof(tag), ".%08llx", static_cast<unsigned long long>(XXH3_64bits(sub.data(), sub.size()) & 0xffffffffu));
+  return p + tag + ".ctvdb-cache";
 }
 
 std::string ScanCache::userPath(const Volume& volume) {

@@ -50,7 +50,7 @@ class SlabCacheSource : public io::SliceSource {
 class SourceChunks : public ScanChunks {
  public:
   SourceChunks(const std::string& path, const LoadOptions& options)
-      : options_(options.ingest), source_(io::openScan(path, options.raw), 4), hash_(source_.info(), options_) {
+      : options_(options.ingest), source_(io::openScan(path, options.raw, options.source), 4), hash_(source_.info(), options_) {
     needsRange_ = source_.info().type == io::VoxelType::Float32 &&
                   (options_.quantize || options_.nonFinite == IngestOptions::NonFinite::Clamp);
     header_ = ingestSlices(source_, options_, 0, 0);  // no voxels: the types, the transform
