@@ -1,4 +1,6 @@
-// ctvdb convert SCAN OUT.vdb [--float]
+// ctvdb convert SCAN OUT [--float]: OUT's extension picks the format (io/export_format.h): .vdb,
+// .mha, .mhd (+ .raw), .nrrd, .tif/.tiff or a folder path ending in '/' (TIFF slices); any other
+// extension is an error before the scan is read. --crop and --downsample apply as for any command.
 //
 // A ctvdb .vdb (not --float) keeps the scan's content hash, so its analysis cache has the same key
 // but another place (OUT.vdb.ctvdb-cache...): convert stores the analysis and every level of detail
@@ -8,10 +10,13 @@
 #include <cstdio>
 #include <memory>
 
+#include "io/export_format.h"
+#include "io/input_error.h"
 #include "sparse/lod_cache.h"
 #include "sparse/lod_level.h"
 #include "sparse/scan_cache.h"
 #include "sparse/vdb_file.h"
+#include "sparse/volume_slices.h"
 #include "ui/cli/commands.h"
 #include "ui/cli/scan_options.h"
 
@@ -54,14 +59,24 @@ void addConvertCommand(CLI::App& app) {
   auto args = std::make_shared<sparse::ScanRequest>();
   auto out = std::make_shared<std::string>();
   auto asFloat = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand("convert", "Write a scan as a .vdb file");
+  auto* cmd = app.add_subcommand("convert", "Write a scan as .vdb, MetaImage, NRRD or TIFF (by OUT's extension)");
   addScanOptions(*cmd, *args);
   addLodOption(*cmd, *args);
-  cmd->add_option("out", *out, "The .vdb file to write")->required();
-  cmd->add_flag("--float", *asFloat, "A standard FloatGrid named \"density\" that any OpenVDB reader opens");
+  cmd->add_option("out", *out,
+                  "The file to write: .vdb, .mha, .mhd (+ .raw), .nrrd, .tif/.tiff (multi-page) or DIR/ (TIFF slices)")
+      ->required();
+  cmd->add_flag("--float", *asFloat, "A standard FloatGrid named \"density\" that any OpenVDB reader opens (.vdb only)");
   cmd->callback([args, out, asFloat] {
+    const io::ExportFormat format = io::exportFormatFor(*out);
+    if (*asFloat && format != io::ExportFormat::Vdb) throw io::InputError(*out, "--float applies to .vdb output only");
     const sparse::Volume v = sparse::loadVolume(*args);
     io::ProgressBar progress(io::progressEnabled());
+    if (format != io::ExportFormat::Vdb) {
+      const io::SliceSourcePtr slices = sparse::volumeSlices(v);
+      io::writeExport(format, *out, *slices, &progress);
+      std::fprintf(stderr, "wrote %s (%s, %s)\n", out->c_str(), io::toString(format), io::toString(v.scan().type));
+      return;
+    }
     sparse::writeVolumeVdb(v, *out, *asFloat, &progress);
     std::fprintf(stderr, "wrote %s (%s grid \"density\")\n", out->c_str(),
                  *asFloat ? "FloatGrid" : sparse::toString(v.info().storage));

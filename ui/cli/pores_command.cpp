@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "io/atomic_file.h"
+#include "io/label_image_writer.h"
 #include "sparse/histogram_image.h"
 #include "sparse/pore_export.h"
 #include "sparse/pore_search.h"
@@ -20,13 +21,23 @@ namespace {
 
 struct PoreArgs {
   sparse::ScanRequest scan;
-  std::string vdb, csv, json, histogram, regions, distribution;
+  std::string vdb, csv, json, histogram, regions, distribution, labels;
   std::optional<std::int64_t> minVoxels, maxVoxels;
   std::optional<double> threshold;
   std::optional<double> minSignificance;
   int connectivity = 6;
 };
 
+
+// The pore_id grid as a label image: each pore's voxels carry its id.
+void writeLabels(const io::ScanInfo& scan, const std::vector<sparse::Pore>& pores, const std::string& path,
+                 io::Interrupter* progress) {
+  std::vector<io::LabelVoxel> labels;
+  for (const auto& p : pores)
+    for (const auto& v : p.voxelList)
+      labels.push_back({(std::int64_t(v[2]) * scan.dims[1] + v[1]) * scan.dims[0] + v[0], static_cast<std::uint32_t>(p.id)});
+  io::writeLabelImage(path, scan, std::move(labels), progress);
+}
 
 void runPores(const PoreArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -56,6 +67,7 @@ void runPores(const PoreArgs& a) {
   const std::vector<sparse::Pore>& pores = search.pores;
   const sparse::PoreSummary summary = sparse::summarizePores(search, volume.scan(), regions);
   if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, pores, search.settings, a.vdb, &progress);
+  if (!a.labels.empty()) writeLabels(volume.scan(), pores, a.labels, &progress);
   if (!a.csv.empty()) sparse::writePoresCsv(volume, pores, a.csv);
   if (!a.json.empty()) sparse::writePoresJson(volume, search, summary, a.json);
   if (!a.distribution.empty()) io::writeFileAtomically(a.distribution, sparse::sizeDistributionCsv(summary.distribution));
@@ -84,6 +96,8 @@ void addPoresCommand(CLI::App& app) {
   addMemoryBudgetOption(*cmd, a->scan);
   cmd->add_option("--vdb", a->vdb, "Write pore_id, feature_size (FloatGrids) and pores (BoolGrid)");
   cmd->add_option("--csv", a->csv, "Write one row per pore (see README for the columns)");
+  cmd->add_option("--labels", a->labels,
+                  "Write the pore ids as a label image (.mha or .nrrd; uint16, uint32 beyond 65535 pores) for 3D Slicer and ITK");
   cmd->add_option("--json", a->json, "Write the pores and the settings used as JSON");
   cmd->add_option("--regions", a->regions,
                   "Porosity per named box: JSON {\"regions\": [{\"name\": N, \"box\": [i0,j0,k0,i1,j1,k1]} or "
@@ -102,8 +116,9 @@ void addPoresCommand(CLI::App& app) {
                   "that 0.5 false pores are expected in the whole scan, at least 3)");
   cmd->add_option("--connectivity", a->connectivity, "6 or 26")->check(CLI::IsMember({6, 26}));
   cmd->callback([a] {
-    if (a->vdb.empty() && a->csv.empty() && a->json.empty() && a->distribution.empty())
-      throw CLI::ValidationError("pores", "give at least one of --vdb, --csv, --json, --distribution");
+    if (a->vdb.empty() && a->csv.empty() && a->json.empty() && a->distribution.empty() && a->labels.empty())
+      throw CLI::ValidationError("pores", "give at least one of --vdb, --csv, --json, --distribution, --labels");
+    if (!a->labels.empty()) io::checkLabelImagePath(a->labels);  // before the search
     if (a->minVoxels && a->maxVoxels && *a->minVoxels > *a->maxVoxels)
       throw CLI::ValidationError("--min-pore-voxels", "is above --max-pore-voxels");
     runPores(*a);
