@@ -17,7 +17,8 @@ const std::string& scratchDir() {
     std::string tmpl = base + "/ctvdb-fuzz-XXXXXX";
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a scratch folder");
     // Detached data files that seed headers name: 64 and 48 bytes of a ramp.
-    for (const auto& [name, bytes] : {std::pair<const char*, int>{"data.raw", 64}, {"data.vol", 48}, {"input.vol", 48}}) {
+    for (const auto& [name, bytes] : {std::pair<const char*, int>{"data.raw", 64}, {"data.vol", 48}, {"input.vol", 48},
+                                     {"input_1.nsidat", 48}, {"volume.raw", 64}}) {
       std::string ramp;
       for (int i = 0; i < bytes; ++i) ramp.push_back(static_cast<char>(i * 3));
       std::FILE* f = std::fopen((tmpl + "/" + name).c_str(), "wb");

@@ -10,7 +10,8 @@
 
 namespace ctvdb::fuzz {
 
-// The scratch folder, made once per process, with detached data files data.raw (64 bytes),
+// The scratch folder, made once per process, with detached data files data.raw and volume.raw
+// (64 bytes), input_1.nsidat (48 bytes),
 // data.vol and input.vol (48 bytes) for headers that name one.
 const std::string& scratchDir();
 // Writes `size` bytes to scratchDir()/name and returns its path.

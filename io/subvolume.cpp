@@ -1,7 +1,9 @@
 #include "io/subvolume.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "io/input_error.h"
