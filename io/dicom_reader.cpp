@@ -72,7 +72,7 @@ class DicomSource final : public SliceSource {
     info_.origin = s_.origin;
     info_.source = s_.metadata;
     validateScanInfo(path_, info_);
-    frame_.resize(static_cast<std::size_t>(s_.rows * s_.columns) * (s_.bitsAllocated / 8));
+    frameBytes_ = static_cast<std::size_t>(s_.rows * s_.columns) * (s_.bitsAllocated / 8);
   }
   const ScanInfo& info() const override { return info_; }
   const std::string& path() const override { return path_; }
@@ -101,10 +101,21 @@ class DicomSource final : public SliceSource {
     DcmElement* element = nullptr;
     if (ds->findAndGetElement(DCM_PixelData, element).bad() || !element)
       throw InputError(f.file, "no pixel data");
+    if (element->ident() != EVR_PixelData)  // e.g. a PixelData tag with a VR DCMTK does not decode
+      throw InputError(f.file, "the pixel data element is not pixel data (VR " +
+                                   std::string(DcmVR(element->getVR()).getVRName()) + ")");
     auto* pixels = OFstatic_cast(DcmPixelData*, element);
     Uint32 size = 0;
-    if (pixels->getUncompressedFrameSize(ds, size).bad() || size < frame_.size())
+    if (pixels->getUncompressedFrameSize(ds, size).bad() || size < frameBytes_)
       throw InputError(f.file, "truncated or corrupt pixel data: the frame size does not match Rows x Columns");
+    // Native pixel data states its length: a header claiming more frame than the file holds is
+    // refused before a buffer of the claimed size is made.
+    const Uint32 length = pixels->getLengthField();
+    if (!DcmXfer(ds->getOriginalXfer()).isEncapsulated() && length != DCM_UndefinedLength &&
+        static_cast<std::uint64_t>(length) < (static_cast<std::uint64_t>(f.frame) + 1) * size)
+      throw InputError(f.file, "truncated pixel data: frame " + std::to_string(f.frame) + " of " + std::to_string(size) +
+                                   " bytes is not in its " + std::to_string(length) + " bytes");
+    frame_.resize(frameBytes_);
     // DCMTK wants an odd frame size rounded up to even (it may swap bytes in place).
     std::vector<unsigned char> buffer(size + (size & 1u));
     Uint32 fragment = 0;
@@ -116,7 +127,7 @@ class DicomSource final : public SliceSource {
       throw InputError(f.file, "cannot decode frame " + std::to_string(f.frame) + " (" + syntax + "): " + c.text() +
                                    (syntax.find("2000") != std::string::npos ? "; Debian's DCMTK has no JPEG 2000 decoder" : ""));
     }
-    std::memcpy(frame_.data(), buffer.data(), frame_.size());
+    std::memcpy(frame_.data(), buffer.data(), frameBytes_);
   }
 
   // The stored value of pixel i, BitsStored wide, sign-extended.
@@ -156,7 +167,8 @@ class DicomSource final : public SliceSource {
   ScanInfo info_;
   std::unique_ptr<DcmFileFormat> file_;
   std::string currentFile_;
-  std::vector<unsigned char> frame_;
+  std::size_t frameBytes_ = 0;
+  std::vector<unsigned char> frame_;  // made at the first decode
 };
 
 }  // namespace

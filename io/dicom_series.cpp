@@ -38,6 +38,7 @@ std::string str(DcmItem* item, const DcmTagKey& tag) {
 
 std::vector<double> numbers(DcmItem* item, const DcmTagKey& tag) {
   std::vector<double> out;
+  if (!item) return out;
   Float64 v = 0;
   for (unsigned long i = 0; item->findAndGetFloat64(tag, v, i).good(); ++i) out.push_back(v);
   return out;

@@ -90,6 +90,7 @@ SliceSourcePtr openNikon(const std::string& path, std::optional<Endian> endian) 
     else if (const std::string* v1 = ini::findAnySection(k, "voxelsize")) info.spacing[a] = ini::number(path, "VoxelSize", *v1);
   }
   if (const std::string* u = ini::findAnySection(k, "units"); u && !u->empty()) info.units = header::trim(*u);
+  info.type = VoxelType::Float32;  // the widest it may be: validated, voxels x 4 bytes cannot overflow
   validateScanInfo(path, info);
   const std::string data = dataFile(path, k);
   const auto stated = statedType(path, k);

@@ -318,6 +318,10 @@ class TiffStackSource final : public SliceSource {
     const std::size_t bpv = bytesPerVoxel(first_.type);
     const tmsize_t tileBytes = TIFFTileSize(tif);
     if (tileBytes != static_cast<tmsize_t>(std::size_t{tw} * th * bpv)) return false;
+    // A tile may overhang the page (libtiff's default tile is 256^2 for any page), but one wider
+    // or longer than both the page and 4096 is a corrupt header (65536^2 tiles would be 16 GB).
+    if (tw > std::max<std::uint64_t>(first_.width + 15ull, 4096) || th > std::max<std::uint64_t>(first_.height + 15ull, 4096))
+      return false;
     tile_.resize(static_cast<std::size_t>(tileBytes));
     for (std::uint32_t y = 0; y < first_.height; y += th) {
       for (std::uint32_t x = 0; x < first_.width; x += tw) {

@@ -172,6 +172,14 @@ TEST(NikonReader, ShortDataFileNamesBothFiles) {
   expectError([&] { io::openScan(dir.file("part.xtekct")); }, "part.xtekct", "part.vol");
 }
 
+// Found by fuzz_nikon: dims whose voxel count fits but whose float32 bytes overflow.
+TEST(NikonReader, DimsWhoseBytesOverflowAreRefused) {
+  test::TempDir dir;
+  test::writeText(dir.file("huge.xtekct"), "[XTekCT]\nVoxelsX=931982412\nVoxelsY=4\nVoxelsZ=931982412\n");
+  test::writeText(dir.file("huge.vol"), "x");
+  expectError([&] { io::openScan(dir.file("huge.xtekct")); }, "huge.xtekct", "the voxel count overflows");
+}
+
 TEST(NsiReader, HeaderPairWithTwoDataFiles) {
   test::TempDir dir;
   make(dir, "nsi");

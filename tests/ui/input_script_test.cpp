@@ -94,9 +94,9 @@ TEST(InputScript, PanelEventsCarryThePanelsOwnCoordinates) {
 TEST(InputScript, FormattedEventsParseBack) {
   const auto e = parseInputScript(
       "move 1.25 2\nclick left 3 4 shift\ntf2d drag right 1 2 3 4 5 ctrl alt\nview wheel 0.5 0.5 -1\n"
-      "key pageup\nkey s ctrl shift\nwait 0\nui load-tf2d \"a \\\"b\\\".tf2d\" x\n",
+      "key pageup\nkey s ctrl shift\nwait 0\nui load-tf2d \"a \\\"b\\\".tf2d\" x\nui \"two words\" 1\n",
       "s.txt");
-  ASSERT_EQ(e.size(), 8u);
+  ASSERT_EQ(e.size(), 9u);
   EXPECT_EQ(e[7].args[0], "a \"b\".tf2d");
   for (const auto& ev : e) {
     const auto back = parseInputScript(formatScriptEvent(ev), "f");
@@ -123,6 +123,7 @@ TEST(InputScript, ErrorsNameTheFileAndTheLine) {
       {"tf2d key a\n", 1, "unknown event"},
       {"click left 1 2 super\n", 1, "unexpected"},
       {"ui\n", 1, "command name"},
+      {"ui \"\" x\n", 1, "command name"},  // found by fuzz_input_script
       {"ui load \"unterminated\n", 1, "quote"},
       {"move 1 2\nmove 3 4\ntf2d\n", 3, "needs an event"},
   };

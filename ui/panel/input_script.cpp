@@ -133,7 +133,7 @@ ScriptEvent parseLine(const std::vector<Word>& words) {
   std::size_t i = 0;
   std::string head = lower(words[0].text);
   if (head == "ui") {
-    if (words.size() < 2) throw LineError("'ui' needs a command name");
+    if (words.size() < 2 || words[1].text.empty()) throw LineError("'ui' needs a command name");
     e.kind = ScriptEvent::Kind::Ui;
     e.command = lower(words[1].text);
     for (std::size_t k = 2; k < words.size(); ++k) e.args.push_back(words[k].text);
@@ -310,7 +310,7 @@ std::vector<ScriptEvent> readInputScript(const std::string& path) {
 std::string formatScriptEvent(const ScriptEvent& e) {
   std::string s;
   if (e.kind == ScriptEvent::Kind::Ui) {
-    s = "ui " + e.command;
+    s = "ui " + quote(e.command);  // a quoted name ("a b") parses back to itself
     for (const auto& a : e.args) s += " " + quote(a);
     return s;
   }
