@@ -17,7 +17,7 @@ LoadOptions loadOptions(const ScanRequest& r) {
   if (!r.spacing.empty()) o.source.spacing = std::array<double, 3>{r.spacing[0], r.spacing[1], r.spacing[2]};
   if (!r.origin.empty()) o.source.origin = std::array<double, 3>{r.origin[0], r.origin[1], r.origin[2]};
   o.raw.endian = r.endian == "big" ? io::Endian::Big : io::Endian::Little;
-  if (!r.endian.empty()) o.source.endian = o.raw.endian;
+  if (r.endianOverrides) o.source.endian = o.raw.endian;
   if (r.crop.size() == 6) o.source.subvolume.crop = std::array<std::int64_t, 6>{r.crop[0], r.crop[1], r.crop[2], r.crop[3], r.crop[4], r.crop[5]};
   if (r.cropWorld.size() == 6)
     o.source.subvolume.cropWorld = std::array<double, 6>{r.cropWorld[0], r.cropWorld[1], r.cropWorld[2],

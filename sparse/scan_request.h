@@ -19,7 +19,8 @@ struct ScanRequest {
   std::vector<std::int64_t> dims;    // empty, or X Y Z
   std::string type;                  // empty, or uint8|int16|uint16|float32
   std::vector<double> spacing;       // empty, or SX SY SZ
-  std::string endian;                // little|big; empty: as the file says (raw: little)
+  std::string endian = "little";     // little|big: the byte order of raw voxels
+  bool endianOverrides = false;      // --endian given: it replaces a header's byte order too
   std::vector<double> origin;        // empty, or OX OY OZ: replaces the file's
   std::vector<std::int64_t> crop;    // empty, or I0 J0 K0 I1 J1 K1 (inclusive)
   std::vector<double> cropWorld;     // empty, or X0 Y0 Z0 X1 Y1 Z1 (world units)

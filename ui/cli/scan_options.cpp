@@ -24,7 +24,8 @@ void addScanOptions(CLI::App& command, sparse::ScanRequest& args) {
       ->add_option("--endian", args.endian,
                    "little|big: the byte order of raw voxels (default little; replaces a header's; TIFF, DICOM and "
                    "slice images record their own)")
-      ->check(CLI::IsMember({"little", "big"}));
+      ->check(CLI::IsMember({"little", "big"}))
+      ->each([&args](const std::string&) { args.endianOverrides = true; });
   auto* sub = command.add_option_group("subvolume", "Crop and downsample while reading (streamed: only the result is held)");
   sub->add_option("--crop", args.crop, "I0 J0 K0 I1 J1 K1: keep voxels I0..I1, J0..J1, K0..K1 (inclusive)")
       ->expected(6)
