@@ -12,8 +12,8 @@
 // compiler message "N:N00L(C): ..." points at line L of unit N (the number is in the line too:
 // Mesa reports some errors in source string 0); ProgramCache names the file (nameUnitsInLog).
 //
-// The units are read from, first found: $CTVDB_SHADERS, ../shaders next to the executable,
-// the source tree's shaders/ (CTVDB_SHADER_DIR).
+// The units are read from, first found: $CTVDB_SHADERS, ../share/ctvdb/shaders (an install) or
+// ../shaders next to the executable, the source tree's shaders/ (CTVDB_SHADER_DIR).
 #pragma once
 #include <string>
 #include <vector>

@@ -51,8 +51,12 @@ TEST_F(BandedRender, TheBandsMakeTheSameImageAsOneRender) {
     EXPECT_EQ(banded->height, whole.height);
     EXPECT_TRUE(banded->rgba == whole.rgba) << "bands of " << bandMs << " ms";
     EXPECT_GT(cost.msPerPixel, 0.0);
-    if (bandMs < 0.01) EXPECT_EQ(bands + 1, whole.height);  // a row a band
-    if (bandMs > 1e5) EXPECT_EQ(bands, 0);                  // one band
+    if (bandMs < 0.01) {
+      EXPECT_EQ(bands + 1, whole.height);  // a row a band
+    }
+    if (bandMs > 1e5) {
+      EXPECT_EQ(bands, 0);  // one band
+    }
   }
   int bands = 0;
   gpu::BandCost cost;

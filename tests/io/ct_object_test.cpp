@@ -53,7 +53,9 @@ TEST(CtObjectPlane, DiscChordsMatchTheExactLength) {
       double p = 0;
       const double exact = chord(subRay(view, fan.rays, k), d.cx, d.cy, d.radius, &p);
       EXPECT_EQ(steel[static_cast<std::size_t>(k)], 0.0);
-      if (p > d.radius + 0.5) EXPECT_EQ(aluminium[static_cast<std::size_t>(k)], 0.0);
+      if (p > d.radius + 0.5) {
+        EXPECT_EQ(aluminium[static_cast<std::size_t>(k)], 0.0);
+      }
       if (p > d.radius - 0.5) continue;  // grazing: the chord's slope is steep there
       const double error = std::abs(aluminium[static_cast<std::size_t>(k)] - exact);
       worst = std::max(worst, error);

@@ -194,8 +194,9 @@ TEST(PoreShape, Box) {
     EXPECT_RELATIVE(s.middleLength, 2 * half[1] * std::sqrt(5.0 / 3.0), 0.03);
     EXPECT_RELATIVE(s.minorLength, 2 * half[2] * std::sqrt(5.0 / 3.0), 0.03);
     EXPECT_GT(std::abs(dot(s.majorAxis, r.apply({1, 0, 0}))), std::cos(2 * M_PI / 180));
-    if (r.angle == 0)
+    if (r.angle == 0) {
       for (int a = 0; a < 3; ++a) EXPECT_NEAR(s.projectedSize[a], 2 * half[a], 0.5);
+    }
   }
 }
 
