@@ -28,5 +28,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # FFTW's own CMake config in Debian 12 is broken (a missing FFTW3LibraryDepends.cmake): pkg-config.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# File formats (issue 17): DICOM/DICONDE through DCMTK (README: why DCMTK), VGSTUDIO .vgl project
+# XML through libxml2, SkyScan BMP/PNG/JPEG slices through stb_image (Debian's libstb).
+find_package(DCMTK CONFIG REQUIRED)
+find_package(LibXml2 REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(glfw3 3.3 REQUIRED)
