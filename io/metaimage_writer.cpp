@@ -17,11 +17,11 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/slab_stream.h"
 
 namespace ctvdb::io {
 namespace {
 
-constexpr std::int64_t kSlabBytes = 32ll << 20;
 // An old header is read this far to find its ElementDataFile line (ours are < 1 KiB).
 constexpr std::streamsize kMaxHeaderBytes = 64 << 10;
 
@@ -42,10 +42,6 @@ std::string joined(const std::array<double, 3>& v) {
   out.precision(17);
   out << v[0] << ' ' << v[1] << ' ' << v[2];
   return out.str();
-}
-
-std::int64_t slabSlices(const ScanInfo& info) {
-  return std::clamp<std::int64_t>(kSlabBytes / std::max<std::int64_t>(1, info.sliceBytes()), 1, info.dims[2]);
 }
 
 // Writes into an AtomicFile's temporary file and syncs it, without renaming it yet:
@@ -83,21 +79,9 @@ class TempFileWriter {
   std::FILE* file_;
 };
 
-// Streams every slice of `source` into `raw`, little-endian.
+// Streams every slice of `source` into `raw`, little-endian (io/slab_stream.h).
 void writeRaw(TempFileWriter& raw, SliceSource& source, Interrupter* progress) {
-  const ScanInfo& info = source.info();
-  const std::int64_t nz = info.dims[2], step = slabSlices(info);
-  const std::size_t elementBytes = bytesPerVoxel(info.type);
-  std::vector<unsigned char> slab(static_cast<std::size_t>(step * info.sliceBytes()));
-  for (std::int64_t z = 0; z < nz; z += step) {
-    const std::int64_t count = std::min(step, nz - z);
-    const std::size_t bytes = static_cast<std::size_t>(count * info.sliceBytes());
-    source.readSlices(z, count, slab.data());
-    if (hostEndian() == Endian::Big && elementBytes > 1)
-      swapBytes(slab.data(), bytes / elementBytes, elementBytes);
-    raw.write(slab.data(), bytes);
-    if (progress && progress->wasInterrupted(percentOf(z + count, nz))) throw Cancelled();
-  }
+  streamLittleEndian(source, [&raw](const void* data, std::size_t bytes) { raw.write(data, bytes); }, progress);
 }
 
 void (*stepHook)(const char*, void*) = nullptr;
