@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -23,12 +24,33 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Reads the file once so the timed ingest reads from the page cache.
+// Reads a file once so the timed ingest reads from the page cache.
 void warmPageCache(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<char> buf(1 << 22);
   while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
   }
+}
+
+struct Timed {
+  double seconds = 0, cpu = 0;
+};
+
+// Reads the scan through its reader, a slab (8 slices) at a time into one scratch slab, as ingest
+// reads it: from whichever files the format keeps its voxels in (a header's data file, a TIFF
+// stack). The first call warms the page cache; the second is the peer of the timed ingest.
+Timed readThrough(const std::string& path, const sparse::ScanRequest& args) {
+  if (io::detectScanFormat(path) == io::ScanFormat::Vdb) {
+    warmPageCache(path);
+    return {};
+  }
+  auto source = io::openScan(path, sparse::loadOptions(args).raw);
+  const auto& s = source->info();
+  std::vector<unsigned char> slab(static_cast<std::size_t>(s.sliceBytes() * 8));
+  const double cpu0 = cpuSeconds();
+  const auto t0 = Clock::now();
+  for (std::int64_t z = 0; z < s.dims[2]; z += 8) source->readSlices(z, std::min<std::int64_t>(8, s.dims[2] - z), slab.data());
+  return {secondsSince(t0), cpuSeconds() - cpu0};
 }
 
 void emit(const nlohmann::json& j, bool json) {
@@ -62,12 +84,16 @@ std::vector<float> denseCopy(const std::string& path, const sparse::ScanRequest&
 }  // namespace
 
 void benchIngest(const IngestBenchArgs& a) {
-  // Warm the cache from a scratch buffer, then measure ingest's own peak above the baseline.
-  warmPageCache(a.scan.path);
+  // Warm the cache through the reader, time a plain read from the page cache (the peer), then
+  // measure ingest's own time, CPU time and peak above the baseline.
+  readThrough(a.scan.path, a.scan);
+  const Timed read = readThrough(a.scan.path, a.scan);
   const std::int64_t baseline = currentResidentBytes();
+  const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();
   const sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
   const double seconds = secondsSince(t0);
+  const double cpu = cpuSeconds() - cpu0;
   const std::int64_t peak = peakResidentBytes();
   nlohmann::json j;
   j["scan"] = a.scan.path;
@@ -75,6 +101,14 @@ void benchIngest(const IngestBenchArgs& a) {
   j["dense_bytes"] = v.denseBytes();
   j["seconds"] = seconds;
   j["ingest_MB_per_s"] = v.denseBytes() / 1e6 / seconds;
+  j["ingest_cpu_seconds"] = cpu;
+  j["ingest_cpu_seconds_per_GB"] = cpu / (v.denseBytes() / 1e9);
+  if (read.seconds > 0) {
+    j["read_seconds"] = read.seconds;
+    j["read_cpu_seconds"] = read.cpu;
+    j["read_MB_per_s"] = v.denseBytes() / 1e6 / read.seconds;
+    j["ingest_time_over_read_time"] = seconds / read.seconds;
+  }
   j["tree_bytes"] = v.memoryBytes();
   j["baseline_rss_bytes"] = baseline;
   j["peak_rss_bytes"] = peak;

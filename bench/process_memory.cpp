@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <sys/resource.h>
+
 namespace ctvdb::bench {
 namespace {
 std::int64_t statusField(const char* key) {
@@ -23,5 +25,11 @@ std::int64_t statusField(const char* key) {
 
 std::int64_t peakResidentBytes() { return statusField("VmHWM:"); }
 std::int64_t currentResidentBytes() { return statusField("VmRSS:"); }
+
+double cpuSeconds() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 }  // namespace ctvdb::bench
