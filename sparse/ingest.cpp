@@ -9,11 +9,12 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
-#include <future>
 #include <limits>
 #include <vector>
 
 #include "io/input_error.h"
+#include "sparse/block_transpose.h"
+#include "sparse/slab_pipeline.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -65,6 +66,9 @@ class SlabBuilder {
     const int wy = static_cast<int>(std::min<std::int64_t>(kLeafDim, ny - y0));
     const int wz = static_cast<int>(nz);
     const bool full = wx == kLeafDim && wy == kLeafDim && wz == kLeafDim;
+    if constexpr (kTransposable) {
+      if (full && !airBelow_) return buildFull(slab, z0, x0, y0, out);
+    }
 
     ValueT values[512];
     if (!full) std::fill(values, values + 512, background_);
@@ -103,6 +107,32 @@ class SlabBuilder {
   }
 
  private:
+  // Integer voxels stored with the same bits (int16: the top bit flipped, +32768).
+  static constexpr bool kTransposable = std::is_integral_v<SrcT> && sizeof(SrcT) == sizeof(ValueT);
+
+  // A full block of such voxels without --air: transposed 8x8 rows at a time (sparse/block_transpose.h).
+  void buildFull(const SrcT* slab, std::int64_t z0, std::int64_t x0, std::int64_t y0, BlockResult<LeafT>& out) const {
+    ValueT values[512];
+    ValueT lo{}, hi{};
+    transposeBlock(slab, scan_.dims[0], scan_.dims[1], x0, y0, values, &lo, &hi);
+    out.minValue = static_cast<double>(lo) - offset_;
+    out.maxValue = static_cast<double>(hi) - offset_;
+    if (lo == hi) {
+      out.kind = lo == background_ ? BlockResult<LeafT>::Background : BlockResult<LeafT>::Tile;
+      out.tileValue = lo;
+      return;
+    }
+    // No fill with the background: every value is written next.
+    auto leaf = std::make_unique<LeafT>(openvdb::PartialCreate(),
+                                        openvdb::Coord(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(z0)),
+                                        background_, false);
+    leaf->buffer().allocate();
+    std::memcpy(leaf->buffer().data(), values, sizeof(values));
+    leaf->setValuesOn();
+    out.kind = BlockResult<LeafT>::Leaf;
+    out.leaf = std::move(leaf);
+  }
+
   // The fast path for integer scans without --air: integer arithmetic only.
   void convertIntegerBlock(const SrcT* slab, std::int64_t x0, std::int64_t y0, int wx, int wy, int wz, ValueT* values,
                            BlockResult<LeafT>& out, bool* constant, ValueT* first) const {
@@ -207,42 +237,43 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
 
   const std::int64_t nbx = (scan.dims[0] + 7) / 8, nby = (scan.dims[1] + 7) / 8, nbz = (scan.dims[2] + 7) / 8;
   const std::size_t slabVoxels = static_cast<std::size_t>(scan.sliceVoxels() * kLeafDim);
-  // Two slab buffers: the next slab is read while this one is built.
-  std::vector<SrcT> buffers[2] = {std::vector<SrcT>(slabVoxels), std::vector<SrcT>(slabVoxels)};
-  std::vector<BlockResult<LeafT>> blocks(static_cast<std::size_t>(nbx * nby));
+  // One slab buffer and one row of block results per pipeline slot (sparse/slab_pipeline.h).
+  std::vector<std::vector<SrcT>> buffers(kSlabSlots, std::vector<SrcT>(slabVoxels));
+  std::vector<std::vector<BlockResult<LeafT>>> blocks(kSlabSlots);
+  for (auto& row : blocks) row.resize(static_cast<std::size_t>(nbx * nby));
   SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow, nonFiniteValues);
 
   bz1 = std::min(bz1, nbz);
   const bool whole = bz0 == 0 && bz1 == nbz;
   ContentHash hash(scan, options);
-
-  auto readSlab = [&](std::int64_t bz, std::vector<SrcT>& buf) {
-    const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
-    source.readSlices(z0, nz, buf.data());
-  };
+  auto slices = [&](std::int64_t bz) { return std::min<std::int64_t>(kLeafDim, scan.dims[2] - bz * kLeafDim); };
 
   double minValue = std::numeric_limits<double>::infinity(), maxValue = -minValue;
   std::int64_t nonFinite = 0, firstNonFinite = -1;
   double maxError = 0.0;
   auto acc = grid->getAccessor();
   if (progress) progress->start("Reading scan");
-  if (bz0 < bz1) readSlab(bz0, buffers[bz0 % 2]);
-  for (std::int64_t bz = bz0; bz < bz1; ++bz) {
-    std::vector<SrcT>& slab = buffers[bz % 2];
-    std::future<void> next;
-    if (bz + 1 < bz1) next = std::async(std::launch::async, readSlab, bz + 1, std::ref(buffers[(bz + 1) % 2]));
-    const std::int64_t z0 = bz * kLeafDim, nz = std::min<std::int64_t>(kLeafDim, scan.dims[2] - z0);
+  // Read (and hash) in z order; build a slab's blocks in parallel; insert in block order, so the
+  // tree does not depend on the thread count.
+  const auto read = [&](std::int64_t bz, int slot) {
+    const std::int64_t nz = slices(bz);
+    source.readSlices(bz * kLeafDim, nz, buffers[slot].data());
     const std::size_t slabBytes = static_cast<std::size_t>(nz * scan.sliceVoxels()) * sizeof(SrcT);
-    if (whole) hash.update(slab.data(), slabBytes);
-    if (onSlab) onSlab(bz, slab.data(), slabBytes);
+    if (whole) hash.update(buffers[slot].data(), slabBytes);
+    if (onSlab) onSlab(bz, buffers[slot].data(), slabBytes);
+  };
+  const auto build = [&](std::int64_t bz, int slot) {
+    auto& out = blocks[slot];
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbx * nby, 16), [&](const auto& r) {
       for (std::int64_t b = r.begin(); b != r.end(); ++b) {
-        blocks[b] = BlockResult<LeafT>();
-        builder.build(slab.data(), z0, nz, b % nbx, b / nbx, blocks[b]);
+        out[b] = BlockResult<LeafT>();
+        builder.build(buffers[slot].data(), bz * kLeafDim, slices(bz), b % nbx, b / nbx, out[b]);
       }
     });
-    // Insert in block order, so the tree does not depend on the thread count.
-    for (auto& block : blocks) {
+  };
+  const auto insert = [&](std::int64_t bz, int slot) {
+    const std::int64_t z0 = bz * kLeafDim;
+    for (auto& block : blocks[slot]) {
       minValue = std::min(minValue, block.minValue);
       maxValue = std::max(maxValue, block.maxValue);
       if (block.nonFinite && (firstNonFinite < 0 || block.firstNonFinite < firstNonFinite))
@@ -251,14 +282,14 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
       maxError = std::max(maxError, block.maxError);
       if (block.kind == BlockResult<LeafT>::Leaf) acc.addLeaf(block.leaf.release());
       else if (block.kind == BlockResult<LeafT>::Tile) {
-        const std::size_t b = static_cast<std::size_t>(&block - blocks.data());
+        const std::size_t b = static_cast<std::size_t>(&block - blocks[slot].data());
         acc.addTile(1, openvdb::Coord(static_cast<int>((b % nbx) * 8), static_cast<int>((b / nbx) * 8), static_cast<int>(z0)),
                     block.tileValue, true);
       }
     }
-    if (next.valid()) next.get();
     if (progress && progress->wasInterrupted(io::percentOf(bz + 1 - bz0, bz1 - bz0))) throw io::Cancelled();
-  }
+  };
+  runSlabPipeline(bz0, bz1, read, build, insert);
   if (progress) progress->end();
   const std::uint64_t contentHash = whole ? hash.digest() : 0;
 
