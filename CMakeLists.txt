@@ -78,6 +78,9 @@ target_link_libraries(ctvdb_io PUBLIC nlohmann_json::nlohmann_json
 file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
 add_library(ctvdb_sparse STATIC ${CTVDB_SPARSE_SOURCES})
 target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH Eigen3::Eigen)
+# Nothing in sparse/ reads errno after a math function; without it std::sqrt is one instruction,
+# so the voxel loops (gradients, histograms, statistics) vectorize. The results are the same.
+target_compile_options(ctvdb_sparse PRIVATE -fno-math-errno)
 
 # render/: the render model: render parameters and modes, camera, frame geometry, the GPU
 # budget's arithmetic, what a frame is asked for. No GL: the viewer's model (ui/panel) and the

@@ -61,10 +61,49 @@ inline void copyFace(const EntryT& e, int ni, int nj, SrcIndex src, DstIndex dst
   }
 }
 
+// A run of 8 voxels of a block entry (a leaf's values from `first`, `stride` apart, or the
+// constant) into the padded block from `dst`, `dstStride` apart.
+template <typename EntryT, typename W>
+inline void copyRun8(const EntryT& e, int first, int stride, W* dst, int dstStride) {
+  if (e.leaf) {
+    const auto* data = e.leaf->buffer().data() + first;
+    for (int k = 0; k < 8; ++k) dst[k * dstStride] = static_cast<W>(data[k * stride]);
+  } else {
+    const W c = static_cast<W>(e.value);
+    for (int k = 0; k < 8; ++k) dst[k * dstStride] = c;
+  }
+}
+
+// gatherPadded for a full block whose six face neighbours are inside the scan (most blocks): no
+// clamping, every loop eight long, so the compiler unrolls and vectorizes them.
+template <typename TreeT, typename W>
+void gatherInterior(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz, PaddedBlock<W>& p) {
+  using P = PaddedBlock<W>;
+  p.extent[0] = p.extent[1] = p.extent[2] = 8;
+  const auto& self = table.at(bx, by, bz);
+  for (int x = 0; x < 8; ++x)
+    for (int y = 0; y < 8; ++y) copyRun8(self, (x << 6) | (y << 3), 1, &p.v[P::at(x + 1, y + 1, 1)], 1);
+  const auto &xm = table.at(bx - 1, by, bz), &xp = table.at(bx + 1, by, bz);
+  const auto &ym = table.at(bx, by - 1, bz), &yp = table.at(bx, by + 1, bz);
+  const auto &zm = table.at(bx, by, bz - 1), &zp = table.at(bx, by, bz + 1);
+  for (int i = 0; i < 8; ++i) {
+    copyRun8(xm, (7 << 6) | (i << 3), 1, &p.v[P::at(0, i + 1, 1)], 1);  // x faces: rows of z
+    copyRun8(xp, i << 3, 1, &p.v[P::at(9, i + 1, 1)], 1);
+    copyRun8(ym, (i << 6) | (7 << 3), 1, &p.v[P::at(i + 1, 0, 1)], 1);  // y faces: rows of z
+    copyRun8(yp, i << 6, 1, &p.v[P::at(i + 1, 9, 1)], 1);
+    copyRun8(zm, (i << 6) | 7, 8, &p.v[P::at(i + 1, 1, 0)], P::kSide);  // z faces: columns of y
+    copyRun8(zp, i << 6, 8, &p.v[P::at(i + 1, 1, 9)], P::kSide);
+  }
+}
+
 template <typename TreeT, typename W>
 void gatherPadded(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t by, std::int64_t bz, PaddedBlock<W>& p) {
   const std::int64_t b[3] = {bx, by, bz};
   const auto& dims = table.dims();
+  const auto& nb = table.blocks();
+  if (bx > 0 && by > 0 && bz > 0 && bx + 1 < nb[0] && by + 1 < nb[1] && bz + 1 < nb[2] && (bx + 1) * 8 <= dims[0] &&
+      (by + 1) * 8 <= dims[1] && (bz + 1) * 8 <= dims[2])
+    return gatherInterior(table, bx, by, bz, p);
   for (int a = 0; a < 3; ++a) p.extent[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - b[a] * 8));
   const int wx = p.extent[0], wy = p.extent[1], wz = p.extent[2];
   const auto& self = table.at(bx, by, bz);
@@ -119,6 +158,53 @@ bool isFlatBlock(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_t b
 
 template <typename T>
 using GatherType = std::conditional_t<std::is_integral_v<T>, std::int32_t, double>;
+
+namespace detail {
+
+// The z rows of a gathered block: each voxel's value and gradient magnitude, kZ (8) or ez voxels
+// a row. The same arithmetic as visitBlockGradients, written so that the compiler vectorizes it.
+template <bool kExactReciprocal, int kZ, typename W>
+int gradientRows(const PaddedBlock<W>& p, const GradientScale& scale, int ez, W* values, double* g) {
+  constexpr int sx = PaddedBlock<W>::kSide * PaddedBlock<W>::kSide, sy = PaddedBlock<W>::kSide;
+  if constexpr (kZ > 0) ez = kZ;
+  const double r0 = scale.reciprocal[0], r1 = scale.reciprocal[1], r2 = scale.reciprocal[2];
+  const double t0 = scale.twice[0], t1 = scale.twice[1], t2 = scale.twice[2];
+  int n = 0;
+  for (int x = 1; x <= p.extent[0]; ++x)
+    for (int y = 1; y <= p.extent[1]; ++y) {
+      const W* c = &p.v[PaddedBlock<W>::at(x, y, 0)];
+      for (int z = 1; z <= ez; ++z) {
+        double gx = static_cast<double>(c[z + sx] - c[z - sx]);
+        double gy = static_cast<double>(c[z + sy] - c[z - sy]);
+        double gz = static_cast<double>(c[z + 1] - c[z - 1]);
+        if constexpr (kExactReciprocal) {
+          gx *= r0;
+          gy *= r1;
+          gz *= r2;
+        } else {
+          gx /= t0;
+          gy /= t1;
+          gz /= t2;
+        }
+        values[n + z - 1] = c[z];
+        g[n + z - 1] = std::sqrt(gx * gx + gy * gy + gz * gz);
+      }
+      n += ez;
+    }
+  return n;
+}
+
+}  // namespace detail
+
+// The values and gradient magnitudes of a gathered block's voxels inside the scan, in the order
+// visitBlockGradients visits them (x slowest, z fastest), bit for bit the same; returns the count.
+template <typename W>
+int blockGradientMagnitudes(const PaddedBlock<W>& p, const GradientScale& scale, W* values, double* g) {
+  const bool full = p.extent[2] == 8;
+  if (scale.exactReciprocal)
+    return full ? detail::gradientRows<true, 8>(p, scale, 8, values, g) : detail::gradientRows<true, 0>(p, scale, p.extent[2], values, g);
+  return full ? detail::gradientRows<false, 8>(p, scale, 8, values, g) : detail::gradientRows<false, 0>(p, scale, p.extent[2], values, g);
+}
 
 // Visits block (bx,by,bz): onFlat(value, voxelCount) when the block is flat, otherwise
 // onVoxel(value, gradientMagnitude) for each of its voxels inside the scan.

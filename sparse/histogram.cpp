@@ -45,6 +45,7 @@ void histogramsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, 
   const double gradientScale = info.scale;  // stored units to values as read
   const bool flatGradients = !(gmax > 0.0);
   const auto& nb = table.blocks();
+  const auto& dims = table.dims();
   const std::int64_t layers = bz1 - bz0;
 
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> local(
@@ -55,19 +56,30 @@ void histogramsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, 
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
     auto& h = local.local();
     PaddedBlock<W> p;
+    W values[512];
+    double g[512];
+    std::uint8_t gbin[512];
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
       // Z fastest inside the layers, as BlockTable::coordsZFastest.
       const std::array<std::int64_t, 3> b = {i / (layers * nb[1]), (i / layers) % nb[1], bz0 + i % layers};
-      visitBlockGradients(
-          table, b[0], b[1], b[2], scale, p,
-          [&](ValueT value, std::int64_t count) { h[dbin(value)] += static_cast<std::uint64_t>(count); },
-          [&](W value, double g) {
-            g *= gradientScale;
-            // g * 256 / gmax, evaluated in that order, as the definition reads.
-            int gb = 0;
-            if (!flatGradients) gb = static_cast<int>(std::min(255.0, std::floor(g * 256.0 / gmax)));
-            h[static_cast<std::size_t>(gb) * kBins + dbin(value)]++;
-          });
+      if (isFlatBlock(table, b[0], b[1], b[2])) {
+        const std::int64_t count = std::min<std::int64_t>(8, dims[0] - b[0] * 8) *
+                                   std::min<std::int64_t>(8, dims[1] - b[1] * 8) *
+                                   std::min<std::int64_t>(8, dims[2] - b[2] * 8);
+        h[dbin(table.at(b[0], b[1], b[2]).value)] += static_cast<std::uint64_t>(count);
+        continue;
+      }
+      gatherPadded(table, b[0], b[1], b[2], p);
+      const int n = blockGradientMagnitudes(p, scale, values, g);
+      // g * 256 / gmax, evaluated in that order, as the definition reads (g >= 0, so the
+      // truncation is the floor; NaN bins to 255 as std::min(255.0, NaN) did).
+      if (flatGradients) std::fill(gbin, gbin + n, std::uint8_t{0});
+      else
+        for (int k = 0; k < n; ++k) {
+          const double t = g[k] * gradientScale * 256.0 / gmax;
+          gbin[k] = static_cast<std::uint8_t>(t < 255.0 ? static_cast<int>(t) : 255);
+        }
+      for (int k = 0; k < n; ++k) h[static_cast<std::size_t>(gbin[k]) * kBins + dbin(values[k])]++;
     }
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;

@@ -31,19 +31,24 @@ void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::
   std::atomic<bool> cancelled{false};
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
     PaddedBlock<W> p;
+    W values[512];
+    double gm[512];
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
       // Z fastest inside the layers, as BlockTable::coordsZFastest.
       const std::array<std::int64_t, 3> b = {i / (layers * nb[1]), (i / layers) % nb[1], bz0 + i % layers};
       double lo = std::numeric_limits<double>::infinity(), hi = -lo, g = 0.0;
-      visitBlockGradients(
-          table, b[0], b[1], b[2], scale, p,
-          [&](auto value, std::int64_t) { lo = hi = static_cast<double>(value); },
-          [&](W value, double gm) {
-            const double v = static_cast<double>(value);
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-            g = std::max(g, gm);
-          });
+      if (isFlatBlock(table, b[0], b[1], b[2])) {
+        lo = hi = static_cast<double>(table.at(b[0], b[1], b[2]).value);
+      } else {
+        gatherPadded(table, b[0], b[1], b[2], p);
+        const int n = blockGradientMagnitudes(p, scale, values, gm);
+        for (int k = 0; k < n; ++k) {
+          const double v = static_cast<double>(values[k]);
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          g = std::max(g, gm[k]);
+        }
+      }
       const std::int64_t k = table.index(b[0], b[1], b[2]);
       stats.minValue[k] = static_cast<float>(info.toValue(lo));
       stats.maxValue[k] = static_cast<float>(info.toValue(hi));
