@@ -61,6 +61,16 @@ void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::
   if (cancelled) throw io::Cancelled();
 }
 
+// Layers [bz0, bz1) of streamed statistics into the scan's.
+void copyLayers(const LayerStats& from, std::int64_t bz0, std::int64_t bz1, LeafStats& to) {
+  const std::int64_t perLayer = to.blocks[0] * to.blocks[1];
+  const std::size_t src = static_cast<std::size_t>((bz0 - from.firstLayer) * perLayer);
+  const std::size_t dst = static_cast<std::size_t>(bz0 * perLayer), n = static_cast<std::size_t>((bz1 - bz0) * perLayer);
+  std::copy_n(from.minValue.begin() + src, n, to.minValue.begin() + dst);
+  std::copy_n(from.maxValue.begin() + src, n, to.maxValue.begin() + dst);
+  std::copy_n(from.maxGradient.begin() + src, n, to.maxGradient.begin() + dst);
+}
+
 }  // namespace
 
 LeafStats computeLeafStats(const Volume& volume, io::Interrupter* progress) {
@@ -79,13 +89,21 @@ LeafStats computeLeafStats(ScanChunks& chunks, const ChunkPlan& plan, io::Interr
   std::vector<double> blockGradientMax(n, 0.0);
   if (progress) progress->start("Leaf statistics");
   // One layer of halo: the gradient's one-voxel apron.
+  double streamedMax = 0.0;
   forEachChunkWindow(chunks, plan, 1, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
+    // Statistics streamed while the window was ingested are the same, bit for bit.
+    if (const auto& s = window.impl().streamedStats; s && s->covers(chunk[0], chunk[1])) {
+      copyLayers(*s, chunk[0], chunk[1], stats);
+      streamedMax = std::max(streamedMax, s->gradientMax);
+      return;
+    }
     visitGrid(window, [&](const auto& grid) {
       statsTyped(grid, window, chunk[0], chunk[1], stats, blockGradientMax, sub);
     });
   });
   if (progress) progress->end();
   // The maximum of the blocks' maxima: the same whatever the chunks.
+  stats.gradientMax = streamedMax;
   for (double g : blockGradientMax) stats.gradientMax = std::max(stats.gradientMax, g);
   return stats;
 }

@@ -17,7 +17,16 @@ Volume loadScan(const std::string& path, const LoadOptions& options, io::Interru
     return readVolumeVdb(path);
   }
   io::SliceSourcePtr source = io::openScan(path, options.raw);
-  Volume volume = ingest(*source, options.ingest, progress);
+  const io::ScanInfo& scan = source->info();
+  Volume volume;
+  if (SlabStats::streams(scan, options.ingest.airBelow.has_value())) {
+    // The leaf statistics as the slabs go by, instead of a second pass over the tree.
+    auto stats = SlabStats::create(scan, 0, (scan.dims[2] + 7) / 8);
+    volume = ingestSlices(*source, options.ingest, 0, scan.dims[2], stats->hook(), progress);
+    volume.impl().streamedStats = std::make_shared<const LayerStats>(stats->finish());
+  } else {
+    volume = ingest(*source, options.ingest, progress);
+  }
   volume.impl().info.sourcePath = path;  // the file the user named, not a header's data file
   volume.impl().info.sourceFormat = io::toString(format == io::ScanFormat::Unknown ? io::ScanFormat::Raw : format);
   return volume;

@@ -96,8 +96,17 @@ class SourceChunks : public ScanChunks {
         ++hashed_;
       }
     };
-    Volume w = range_ ? ingestSlices(source_, options_, z0, z1, *range_, hashSlab)
-                      : ingestSlices(source_, options_, z0, z1, hashSlab);
+    // The window's leaf statistics as its slabs go by (sparse/slab_stats.h), where they stream.
+    std::unique_ptr<SlabStats> stats;
+    if (SlabStats::streams(source_.info(), options_.airBelow.has_value()))
+      stats = SlabStats::create(source_.info(), z0 / 8, (z1 + 7) / 8);
+    const SlabFn onSlab = [&](std::int64_t bz, const void* data, std::size_t bytes) {
+      hashSlab(bz, data, bytes);
+      if (stats) stats->add(bz, data);
+    };
+    Volume w = range_ ? ingestSlices(source_, options_, z0, z1, *range_, onSlab)
+                      : ingestSlices(source_, options_, z0, z1, onSlab);
+    if (stats) w.impl().streamedStats = std::make_shared<const LayerStats>(stats->finish());
     VolumeInfo& header = header_.impl().info;
     if (learning) {
       header.minValue = std::min(header.minValue, w.info().minValue);

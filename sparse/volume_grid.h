@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "sparse/grid_types.h"
+#include "sparse/slab_stats.h"
 #include "sparse/volume.h"
 
 namespace ctvdb::sparse {
@@ -14,6 +15,10 @@ struct Volume::Impl {
   // Whatever must live as long as the grid's delay-loaded leaves (readVolumeVdb: the thread that
   // gives the mapped file's touched pages back); empty for most volumes.
   std::shared_ptr<void> keepAlive;
+  // Leaf statistics computed while the slabs were ingested (sparse/slab_stats.h), for the layers
+  // they cover exactly; computeLeafStats takes them instead of a pass over the tree. Null for
+  // most volumes (loaded from a .vdb, float scans, --air).
+  std::shared_ptr<const LayerStats> streamedStats;
 };
 
 // Calls f(grid) with the typed grid (UInt8Grid, UInt16Grid or FloatGrid) and returns its result.
