@@ -61,16 +61,17 @@ inline void copyFace(const EntryT& e, int ni, int nj, SrcIndex src, DstIndex dst
   }
 }
 
-// A run of 8 voxels of a block entry (a leaf's values from `first`, `stride` apart, or the
-// constant) into the padded block from `dst`, `dstStride` apart.
-template <typename EntryT, typename W>
-inline void copyRun8(const EntryT& e, int first, int stride, W* dst, int dstStride) {
+// A run of 8 voxels of a block entry (a leaf's values from `first`, kStride apart, or the
+// constant) into the padded block from `dst`, kDstStride apart. Compile-time strides, so the
+// compiler unrolls the run and vectorizes the contiguous ones.
+template <int kStride, int kDstStride, typename EntryT, typename W>
+inline void copyRun8(const EntryT& e, int first, W* dst) {
   if (e.leaf) {
     const auto* data = e.leaf->buffer().data() + first;
-    for (int k = 0; k < 8; ++k) dst[k * dstStride] = static_cast<W>(data[k * stride]);
+    for (int k = 0; k < 8; ++k) dst[k * kDstStride] = static_cast<W>(data[k * kStride]);
   } else {
     const W c = static_cast<W>(e.value);
-    for (int k = 0; k < 8; ++k) dst[k * dstStride] = c;
+    for (int k = 0; k < 8; ++k) dst[k * kDstStride] = c;
   }
 }
 
@@ -81,18 +82,26 @@ void gatherInterior(const BlockTable<TreeT>& table, std::int64_t bx, std::int64_
   using P = PaddedBlock<W>;
   p.extent[0] = p.extent[1] = p.extent[2] = 8;
   const auto& self = table.at(bx, by, bz);
-  for (int x = 0; x < 8; ++x)
-    for (int y = 0; y < 8; ++y) copyRun8(self, (x << 6) | (y << 3), 1, &p.v[P::at(x + 1, y + 1, 1)], 1);
+  if (self.leaf) {  // the block itself: 64 runs of 8 along z, one branch
+    const auto* data = self.leaf->buffer().data();
+    for (int xy = 0; xy < 64; ++xy) {
+      W* dst = &p.v[P::at((xy >> 3) + 1, (xy & 7) + 1, 1)];
+      const auto* src = data + (xy << 3);
+      for (int z = 0; z < 8; ++z) dst[z] = static_cast<W>(src[z]);
+    }
+  } else {
+    for (int xy = 0; xy < 64; ++xy) copyRun8<1, 1>(self, 0, &p.v[P::at((xy >> 3) + 1, (xy & 7) + 1, 1)]);
+  }
   const auto &xm = table.at(bx - 1, by, bz), &xp = table.at(bx + 1, by, bz);
   const auto &ym = table.at(bx, by - 1, bz), &yp = table.at(bx, by + 1, bz);
   const auto &zm = table.at(bx, by, bz - 1), &zp = table.at(bx, by, bz + 1);
   for (int i = 0; i < 8; ++i) {
-    copyRun8(xm, (7 << 6) | (i << 3), 1, &p.v[P::at(0, i + 1, 1)], 1);  // x faces: rows of z
-    copyRun8(xp, i << 3, 1, &p.v[P::at(9, i + 1, 1)], 1);
-    copyRun8(ym, (i << 6) | (7 << 3), 1, &p.v[P::at(i + 1, 0, 1)], 1);  // y faces: rows of z
-    copyRun8(yp, i << 6, 1, &p.v[P::at(i + 1, 9, 1)], 1);
-    copyRun8(zm, (i << 6) | 7, 8, &p.v[P::at(i + 1, 1, 0)], P::kSide);  // z faces: columns of y
-    copyRun8(zp, i << 6, 8, &p.v[P::at(i + 1, 1, 9)], P::kSide);
+    copyRun8<1, 1>(xm, (7 << 6) | (i << 3), &p.v[P::at(0, i + 1, 1)]);  // x faces: rows of z
+    copyRun8<1, 1>(xp, i << 3, &p.v[P::at(9, i + 1, 1)]);
+    copyRun8<1, 1>(ym, (i << 6) | (7 << 3), &p.v[P::at(i + 1, 0, 1)]);  // y faces: rows of z
+    copyRun8<1, 1>(yp, i << 6, &p.v[P::at(i + 1, 9, 1)]);
+    copyRun8<8, P::kSide>(zm, (i << 6) | 7, &p.v[P::at(i + 1, 1, 0)]);  // z faces: columns of y
+    copyRun8<8, P::kSide>(zp, i << 6, &p.v[P::at(i + 1, 1, 9)]);
   }
 }
 
