@@ -7,6 +7,7 @@
 
 #include "io/input_error.h"
 #include "sparse/mapped_pages.h"
+#include "sparse/slab_pipeline.h"
 #include "sparse/vdb_metadata.h"
 #include "sparse/volume_grid.h"
 
@@ -199,9 +200,10 @@ std::int64_t scanBytesPerBlock() {
 ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers,
                      std::int64_t openBytes) {
   const std::int64_t n = layerCount(info), perLayer = blocksPerLayer(info);
-  // Plus the reader's slabs: ingest's two and the four a streamed source keeps for halos.
+  // Plus the reader's slabs: ingest's pipeline slots (sparse/slab_pipeline.h) and the four a
+  // streamed source keeps for halos.
   const std::int64_t fixed =
-      n * perLayer * scanBytesPerBlock() + 6 * perLayer * 512 * storedBytes(info.storage) + openBytes;
+      n * perLayer * scanBytesPerBlock() + (kSlabSlots + 4) * perLayer * 512 * storedBytes(info.storage) + openBytes;
   const std::int64_t layerBytes = perLayer * windowBytesPerBlock(info);
   const std::int64_t room = budgetBytes - fixed;
   const std::int64_t windowLayers = layerBytes > 0 ? room / layerBytes : n;

@@ -25,6 +25,7 @@
 #include "sparse/pore_export.h"
 #include "sparse/pores.h"
 #include "sparse/scan_cache.h"
+#include "sparse/slab_pipeline.h"
 #include "sparse/vdb_file.h"
 #include "tests/test_support.h"
 
@@ -141,7 +142,8 @@ TEST(Chunked, PlanKeepsWindowsWithinTheBudget) {
   info.scan.type = io::VoxelType::UInt16;
   info.storage = sparse::StorageType::UInt16;
   const std::int64_t perLayer = 256 * 256;
-  const std::int64_t fixed = 125 * perLayer * sparse::scanBytesPerBlock() + 6 * perLayer * 1024;
+  // The reader's slabs: ingest's pipeline slots and the four a streamed source keeps.
+  const std::int64_t fixed = 125 * perLayer * sparse::scanBytesPerBlock() + (sparse::kSlabSlots + 4) * perLayer * 1024;
   for (std::int64_t mb : {3600, 5000, 8000}) {
     const std::int64_t budget = mb << 20;
     const sparse::ChunkPlan plan = sparse::planChunks(info, budget, 1);
