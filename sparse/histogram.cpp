@@ -70,16 +70,16 @@ void histogramsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, 
         continue;
       }
       gatherPadded(table, b[0], b[1], b[2], p);
-      const int n = blockGradientMagnitudes(p, scale, values, g);
+      const int inScan = blockGradientMagnitudes(p, scale, values, g);
       // g * 256 / gmax, evaluated in that order, as the definition reads (g >= 0, so the
       // truncation is the floor; NaN bins to 255 as std::min(255.0, NaN) did).
-      if (flatGradients) std::fill(gbin, gbin + n, std::uint8_t{0});
+      if (flatGradients) std::fill(gbin, gbin + inScan, std::uint8_t{0});
       else
-        for (int k = 0; k < n; ++k) {
+        for (int k = 0; k < inScan; ++k) {
           const double t = g[k] * gradientScale * 256.0 / gmax;
           gbin[k] = static_cast<std::uint8_t>(t < 255.0 ? static_cast<int>(t) : 255);
         }
-      for (int k = 0; k < n; ++k) h[static_cast<std::size_t>(gbin[k]) * kBins + dbin(values[k])]++;
+      for (int k = 0; k < inScan; ++k) h[static_cast<std::size_t>(gbin[k]) * kBins + dbin(values[k])]++;
     }
     const std::int64_t d = done.fetch_add(r.size()) + r.size();
     if (progress && progress->wasInterrupted(io::percentOf(d, n))) cancelled = true;

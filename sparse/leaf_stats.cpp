@@ -41,8 +41,8 @@ void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::
         lo = hi = static_cast<double>(table.at(b[0], b[1], b[2]).value);
       } else {
         gatherPadded(table, b[0], b[1], b[2], p);
-        const int n = blockGradientMagnitudes(p, scale, values, gm);
-        for (int k = 0; k < n; ++k) {
+        const int inScan = blockGradientMagnitudes(p, scale, values, gm);
+        for (int k = 0; k < inScan; ++k) {
           const double v = static_cast<double>(values[k]);
           lo = std::min(lo, v);
           hi = std::max(hi, v);
