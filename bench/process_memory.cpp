@@ -1,7 +1,11 @@
 #include "bench/process_memory.h"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 
 #include <sys/resource.h>
 
@@ -30,6 +34,11 @@ double cpuSeconds() {
   rusage u{};
   if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+int threadsInForce() {
+  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return static_cast<int>(std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::info::default_concurrency())));
 }
 
 }  // namespace ctvdb::bench

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace ctvdb::sparse {
@@ -21,11 +20,12 @@ std::string PoreSearch::describe() const {
   std::snprintf(buf, sizeof(buf),
                 "noise: sigma %.4g from %lld homogeneous blocks, correlation %.2f/%.2f/%.2f (lag 1 x/y/z), "
                 "%.2f voxels per independent sample; null: %zu bright clusters, %zu surface specks (%lld deeper than "
-                "%.2g sigma left out as structure); "
+                "%.2g sigma or more significant than %.2g left out as structure); "
                 "%lld candidates; significance cut %.3g sigma (%s); expected false pores: %.2g",
                 n.sigma, static_cast<long long>(n.measuredBlocks), n.autocorrelation[0][1], n.autocorrelation[1][1],
                 n.autocorrelation[2][1], n.correlationVolume, null.brightSignificance.size(),
                 null.speckSignificance.size(), static_cast<long long>(null.structures), null.maxNoiseDepth,
+                null.maxNoiseSignificance,
                 static_cast<long long>(candidates), minSignificance,
                 minSignificanceDerived ? "derived" : "given", expectedFalsePores);
   return buf;
@@ -62,10 +62,6 @@ PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
   out.null = measureNull(chunks, plan, stats, settings, out.features, options, progress);
   stage("null");
   out.falseAlarms = FalseAlarmModel(out.null.all());
-  if (std::getenv("CTVDB_DEBUG_NULL")) {
-    for (double z : out.null.brightSignificance) std::fprintf(stderr, "null bright %.3f\n", z);
-    for (double z : out.null.speckSignificance) std::fprintf(stderr, "null speck %.3f\n", z);
-  }
   out.minSignificanceDerived = !settings.minSignificance;
   out.minSignificance = settings.minSignificance
                             ? *settings.minSignificance

@@ -97,6 +97,7 @@ TEST(CtsimCrossCheck, DiscAgreesInLevelAndEdge) {
   // Away from the edge the two images agree voxel by voxel.
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x)
-      if (std::abs(std::hypot(x - d.cx, y - d.cy) - d.radius) > 3)
+      if (std::abs(std::hypot(x - d.cx, y - d.cy) - d.radius) > 3) {
         EXPECT_NEAR(theirs[y][x], ours[y][x], 0.08) << x << "," << y;  // ramp ripples differ in phase
+      }
 }

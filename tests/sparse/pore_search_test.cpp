@@ -133,7 +133,7 @@ const sparse::Pore* poreNear(const std::vector<sparse::Pore>& pores, const Vec& 
 TEST(PoreSearch, SurfaceNoiseDipIsNoPoreButAPoreAtItsDepthIs) {
   Scene s;
   s.noise = 600;
-  s.pores = {{{32, 32, 6.5 + 0.6 + 2.0}, 2.0}};  // 0.6 voxel of wall above the pore's top
+  s.pores = std::vector<Sphere>{{{32, 32, 6.5 + 0.6 + 2.0}, 2.0}};  // 0.6 voxel of wall above the pore's top
   const double threshold = 0.5 * (kAir + kMaterial);
   s.edit = [&](std::vector<double>& v) {  // voxels (20, 20, 7) and (21, 20, 7): 0.5 voxel inside the top face
     for (int x : {20, 21}) v[static_cast<std::size_t>((7 * 64 + 20) * 64 + x)] = threshold - 1500;
@@ -195,7 +195,7 @@ TEST(PoreSearch, CuppingSameRecallAtCentreAndRim) {
 TEST(PoreSearch, PoreJoinedToTheOutsideAirByBlurIsFound) {
   Scene s;
   const Sphere pore{{32, 32, 6.5 + 0.6 + 3.5}, 3.5};
-  s.pores = {pore};
+  s.pores = std::vector<Sphere>{pore};
   const sparse::Volume v = render(s);
   const Found f = search(v);
   const auto& fs = f.search.features;
@@ -239,7 +239,7 @@ TEST(PoreSearch, SameForChunksAndThreads) {
   Scene s;
   s.noise = 1500;
   s.noiseTaps = 2;
-  s.pores = {{{20, 24, 30}, 2.5}, {{40, 38, 22}, 4.0}, {{30, 45, 7.5 + 3.2}, 3.0}};
+  s.pores = std::vector<Sphere>{{{20, 24, 30}, 2.5}, {{40, 38, 22}, 4.0}, {{30, 45, 7.5 + 3.2}, 3.0}};
   const sparse::Volume v = render(s);
   const Found whole = search(v);
   ASSERT_GE(whole.search.pores.size(), 3u);
