@@ -1,6 +1,6 @@
 // Ingest's loop over a scan's slabs (8 slices, one block layer) as a TBB pipeline, so that
-// reading slab k + 1, building slab k's leaves and inserting slab k - 1 into the tree run at the
-// same time:
+// reading slab k + 1 runs while slab k is built, and building slab k + 1 while slab k is inserted
+// into the tree (two slabs in flight: two slab buffers, as many leaves as two slabs hold):
 //   read(bz, slot)    in z order, one slab at a time (the reader streams; the content hash and
 //                     anything that must see the slabs in order go here);
 //   build(bz, slot)   any thread, up to kSlabSlots slabs at once (itself a parallel loop);
@@ -15,7 +15,7 @@
 
 namespace ctvdb::sparse {
 
-constexpr int kSlabSlots = 3;
+constexpr int kSlabSlots = 2;
 
 template <typename Read, typename Build, typename Insert>
 void runSlabPipeline(std::int64_t bz0, std::int64_t bz1, Read&& read, Build&& build, Insert&& insert) {
