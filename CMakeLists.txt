@@ -71,7 +71,8 @@ target_include_directories(ctvdb_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ctvdb>)
 target_link_libraries(ctvdb_io PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE ZLIB::ZLIB TIFF::TIFF PNG::PNG PkgConfig::XXHASH OpenVDB::openvdb TBB::tbb
-                              PkgConfig::FFTW3)
+                              PkgConfig::FFTW3 DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls LibXml2::LibXml2
+                              PkgConfig::STB)
 
 # sparse/: OpenVDB trees and the parallel algorithms on them.
 file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
@@ -193,7 +194,8 @@ if(CTVDB_BUILD_TESTS)
   file(GLOB CTVDB_IO_TESTS CONFIGURE_DEPENDS tests/io/*_test.cpp)
   add_executable(ctvdb_io_tests ${CTVDB_IO_TESTS} tests/test_support.cpp)
   target_link_libraries(ctvdb_io_tests PRIVATE ctvdb_io GTest::gtest_main TIFF::TIFF ZLIB::ZLIB)
-  target_compile_definitions(ctvdb_io_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  target_compile_definitions(ctvdb_io_tests PRIVATE CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+                             CTVDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(ctvdb_io_tests DISCOVERY_TIMEOUT 60)
 
   file(GLOB CTVDB_SPARSE_TESTS CONFIGURE_DEPENDS tests/sparse/*_test.cpp)
