@@ -7,6 +7,8 @@
 #include <cstring>
 #include <algorithm>
 
+#include <sys/resource.h>
+
 namespace ctvdb::bench {
 namespace {
 std::int64_t statusField(const char* key) {
@@ -27,6 +29,12 @@ std::int64_t statusField(const char* key) {
 
 std::int64_t peakResidentBytes() { return statusField("VmHWM:"); }
 std::int64_t currentResidentBytes() { return statusField("VmRSS:"); }
+
+double cpuSeconds() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 int threadsInForce() {
   const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);

@@ -27,19 +27,24 @@ void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::
 
   cancellableFor<std::int64_t>(0, n, 64, progress, [&](const auto& r) {
     PaddedBlock<W> p;
+    W values[512];
+    double gm[512];
     for (std::int64_t i = r.begin(); i != r.end(); ++i) {
       // Z fastest inside the layers, as BlockTable::coordsZFastest.
       const std::array<std::int64_t, 3> b = {i / (layers * nb[1]), (i / layers) % nb[1], bz0 + i % layers};
       double lo = std::numeric_limits<double>::infinity(), hi = -lo, g = 0.0;
-      visitBlockGradients(
-          table, b[0], b[1], b[2], scale, p,
-          [&](auto value, std::int64_t) { lo = hi = static_cast<double>(value); },
-          [&](W value, double gm) {
-            const double v = static_cast<double>(value);
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-            g = std::max(g, gm);
-          });
+      if (isFlatBlock(table, b[0], b[1], b[2])) {
+        lo = hi = static_cast<double>(table.at(b[0], b[1], b[2]).value);
+      } else {
+        gatherPadded(table, b[0], b[1], b[2], p);
+        const int inScan = blockGradientMagnitudes(p, scale, values, gm);
+        for (int k = 0; k < inScan; ++k) {
+          const double v = static_cast<double>(values[k]);
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          g = std::max(g, gm[k]);
+        }
+      }
       const std::int64_t k = table.index(b[0], b[1], b[2]);
       stats.minValue[k] = static_cast<float>(info.toValue(lo));
       stats.maxValue[k] = static_cast<float>(info.toValue(hi));
@@ -47,6 +52,16 @@ void statsTyped(const GridT& grid, const Volume& volume, std::int64_t bz0, std::
       blockGradientMax[k] = g * info.scale;
     }
   });
+}
+
+// Layers [bz0, bz1) of streamed statistics into the scan's.
+void copyLayers(const LayerStats& from, std::int64_t bz0, std::int64_t bz1, LeafStats& to) {
+  const std::int64_t perLayer = to.blocks[0] * to.blocks[1];
+  const std::size_t src = static_cast<std::size_t>((bz0 - from.firstLayer) * perLayer);
+  const std::size_t dst = static_cast<std::size_t>(bz0 * perLayer), n = static_cast<std::size_t>((bz1 - bz0) * perLayer);
+  std::copy_n(from.minValue.begin() + src, n, to.minValue.begin() + dst);
+  std::copy_n(from.maxValue.begin() + src, n, to.maxValue.begin() + dst);
+  std::copy_n(from.maxGradient.begin() + src, n, to.maxGradient.begin() + dst);
 }
 
 }  // namespace
@@ -67,13 +82,21 @@ LeafStats computeLeafStats(ScanChunks& chunks, const ChunkPlan& plan, io::Interr
   std::vector<double> blockGradientMax(n, 0.0);
   if (progress) progress->start("Leaf statistics");
   // One layer of halo: the gradient's one-voxel apron.
+  double streamedMax = 0.0;
   forEachChunkWindow(chunks, plan, 1, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
+    // Statistics streamed while the window was ingested are the same, bit for bit.
+    if (const auto& s = window.impl().streamedStats; s && s->covers(chunk[0], chunk[1])) {
+      copyLayers(*s, chunk[0], chunk[1], stats);
+      streamedMax = std::max(streamedMax, s->gradientMax);
+      return;
+    }
     visitGrid(window, [&](const auto& grid) {
       statsTyped(grid, window, chunk[0], chunk[1], stats, blockGradientMax, sub);
     });
   });
   if (progress) progress->end();
   // The maximum of the blocks' maxima: the same whatever the chunks.
+  stats.gradientMax = streamedMax;
   for (double g : blockGradientMax) stats.gradientMax = std::max(stats.gradientMax, g);
   return stats;
 }
