@@ -31,6 +31,23 @@ struct GradientScale {
   bool exactReciprocal;
 };
 
+// |grad v|^2 from the central differences d = v(+1) - v(-1) along x, y and z: each scaled by
+// 1 / (2 spacing), as a product where kExact (GradientScale::exactReciprocal), else a division.
+// Callers pass a local copy of the scale, so that its factors stay in registers in their loops.
+template <bool kExact>
+inline double squaredGradient(const GradientScale& s, double dx, double dy, double dz) {
+  if constexpr (kExact) {
+    dx *= s.reciprocal[0];
+    dy *= s.reciprocal[1];
+    dz *= s.reciprocal[2];
+  } else {
+    dx /= s.twice[0];
+    dy /= s.twice[1];
+    dz /= s.twice[2];
+  }
+  return dx * dx + dy * dy + dz * dz;
+}
+
 static_assert(kLeafLog2 == 3, "the face copies below index 8^3 leaves as (x << 6) | (y << 3) | z");
 
 // The block's voxels in a 10^3 array (x slowest, z fastest, like a leaf), apron included.
@@ -180,27 +197,16 @@ template <bool kExactReciprocal, int kZ, typename W>
 int gradientRows(const PaddedBlock<W>& p, const GradientScale& scale, int ez, W* values, double* g) {
   constexpr int sx = PaddedBlock<W>::kSide * PaddedBlock<W>::kSide, sy = PaddedBlock<W>::kSide;
   if constexpr (kZ > 0) ez = kZ;
-  const double r0 = scale.reciprocal[0], r1 = scale.reciprocal[1], r2 = scale.reciprocal[2];
-  const double t0 = scale.twice[0], t1 = scale.twice[1], t2 = scale.twice[2];
+  const GradientScale s = scale;
   int n = 0;
   for (int x = 1; x <= p.extent[0]; ++x)
     for (int y = 1; y <= p.extent[1]; ++y) {
       const W* c = &p.v[PaddedBlock<W>::at(x, y, 0)];
       for (int z = 1; z <= ez; ++z) {
-        double gx = static_cast<double>(c[z + sx] - c[z - sx]);
-        double gy = static_cast<double>(c[z + sy] - c[z - sy]);
-        double gz = static_cast<double>(c[z + 1] - c[z - 1]);
-        if constexpr (kExactReciprocal) {
-          gx *= r0;
-          gy *= r1;
-          gz *= r2;
-        } else {
-          gx /= t0;
-          gy /= t1;
-          gz /= t2;
-        }
         values[n + z - 1] = c[z];
-        g[n + z - 1] = std::sqrt(gx * gx + gy * gy + gz * gz);
+        g[n + z - 1] = std::sqrt(squaredGradient<kExactReciprocal>(s, static_cast<double>(c[z + sx] - c[z - sx]),
+                                                                   static_cast<double>(c[z + sy] - c[z - sy]),
+                                                                   static_cast<double>(c[z + 1] - c[z - 1])));
       }
       n += ez;
     }
@@ -235,20 +241,19 @@ void visitBlockGradients(const BlockTable<TreeT>& table, std::int64_t bx, std::i
   }
   gatherPadded(table, bx, by, bz, p);
   constexpr int sx = PaddedBlock<W>::kSide * PaddedBlock<W>::kSide, sy = PaddedBlock<W>::kSide;
-  auto run = [&](auto divide) {
+  const GradientScale s = scale;
+  auto run = [&](auto exact) {
     for (int x = 1; x <= p.extent[0]; ++x)
       for (int y = 1; y <= p.extent[1]; ++y) {
         const W* c = &p.v[PaddedBlock<W>::at(x, y, 0)];
-        for (int z = 1; z <= p.extent[2]; ++z) {
-          const double gx = divide(static_cast<double>(c[z + sx] - c[z - sx]), 0);
-          const double gy = divide(static_cast<double>(c[z + sy] - c[z - sy]), 1);
-          const double gz = divide(static_cast<double>(c[z + 1] - c[z - 1]), 2);
-          onVoxel(c[z], std::sqrt(gx * gx + gy * gy + gz * gz));
-        }
+        for (int z = 1; z <= p.extent[2]; ++z)
+          onVoxel(c[z], std::sqrt(squaredGradient<decltype(exact)::value>(s, static_cast<double>(c[z + sx] - c[z - sx]),
+                                                                          static_cast<double>(c[z + sy] - c[z - sy]),
+                                                                          static_cast<double>(c[z + 1] - c[z - 1]))));
       }
   };
-  if (scale.exactReciprocal) run([&](double d, int a) { return d * scale.reciprocal[a]; });
-  else run([&](double d, int a) { return d / scale.twice[a]; });
+  if (scale.exactReciprocal) run(std::true_type{});
+  else run(std::false_type{});
 }
 
 }  // namespace ctvdb::sparse

@@ -22,22 +22,11 @@ template <bool kExact, typename T>
 void rowSquaredGradients(const T* zm, const T* c, const T* zp, const T* ym, const T* yp, std::int64_t nx,
                   const GradientScale& s, double* g) {
   using W = std::int32_t;
-  const double r0 = s.reciprocal[0], r1 = s.reciprocal[1], r2 = s.reciprocal[2];
-  const double t0 = s.twice[0], t1 = s.twice[1], t2 = s.twice[2];
+  const GradientScale local = s;
   auto at = [&](std::int64_t x, std::int64_t xm, std::int64_t xp) {
-    double gx = static_cast<double>(static_cast<W>(c[xp]) - static_cast<W>(c[xm]));
-    double gy = static_cast<double>(static_cast<W>(yp[x]) - static_cast<W>(ym[x]));
-    double gz = static_cast<double>(static_cast<W>(zp[x]) - static_cast<W>(zm[x]));
-    if constexpr (kExact) {
-      gx *= r0;
-      gy *= r1;
-      gz *= r2;
-    } else {
-      gx /= t0;
-      gy /= t1;
-      gz /= t2;
-    }
-    return gx * gx + gy * gy + gz * gz;
+    return squaredGradient<kExact>(local, static_cast<double>(static_cast<W>(c[xp]) - static_cast<W>(c[xm])),
+                                   static_cast<double>(static_cast<W>(yp[x]) - static_cast<W>(ym[x])),
+                                   static_cast<double>(static_cast<W>(zp[x]) - static_cast<W>(zm[x])));
   };
   if (nx == 1) {
     g[0] = at(0, 0, 0);
