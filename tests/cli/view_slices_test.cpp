@@ -18,23 +18,10 @@ using nlohmann::json;
 
 namespace {
 
-class ViewSlices : public ::testing::Test {
+class ViewSlices : public PhantomSuite<ViewSlices> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
-    phantom_ = writePhantom(*dir_, "part", 64);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  void SetUp() override { ASSERT_FALSE(phantom_.empty()) << "ctvdb phantom failed"; }
   static std::string truthPath() { return dir_->file("part_truth.json"); }
-  static TempDir* dir_;
-  static std::string phantom_;
 };
-TempDir* ViewSlices::dir_ = nullptr;
-std::string ViewSlices::phantom_;
 
 bool bright(const std::array<int, 3>& p) { return p[0] > 200 && p[1] > 200 && p[2] > 200; }
 bool poreTinted(const std::array<int, 3>& p) { return p[0] > p[2] + 60 && p[1] > p[2] - 10; }  // yellow to red

@@ -16,17 +16,8 @@ using nlohmann::json;
 
 namespace {
 
-class ViewTools : public ::testing::Test {
+class ViewTools : public PhantomSuite<ViewTools> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
-    phantom_ = writePhantom(*dir_, "part", 64);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  void SetUp() override { ASSERT_FALSE(phantom_.empty()) << "ctvdb phantom failed"; }
   // Runs the viewer on the phantom with a script; the state it dumps.
   static json run(const TempDir& dir, const std::string& script, const std::string& extra = "") {
     writeText(dir.file("script.txt"), "move 2 2\n" + script);
@@ -36,11 +27,7 @@ class ViewTools : public ::testing::Test {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     return readJson(dir.file("state.json"));
   }
-  static TempDir* dir_;
-  static std::string phantom_;
 };
-TempDir* ViewTools::dir_ = nullptr;
-std::string ViewTools::phantom_;
 
 TEST_F(ViewTools, CommandsSetTheViewsAndTheSessionKeepsThem) {
   TempDir dir;

@@ -2,6 +2,7 @@
 // the screenshot's pixels, with the slice views' voxel -> window pixel mapping. A run without
 // xvfb-run fails (exit code 127), so a test that needs the viewer fails rather than skips.
 #pragma once
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -34,5 +35,23 @@ std::array<int, 2> sliceViewPixel(const nlohmann::json& view, double u, double v
 std::array<double, 2> sliceVoxelAt(const nlohmann::json& view, double x, double y);
 // A `ctvdb phantom` of n^3 voxels at DIR/NAME.mhd (its truth at DIR/NAME_truth.json).
 std::string writePhantom(const TempDir& dir, const std::string& name, int n);
+
+// A suite whose tests share one 64^3 phantom, DIR/part.mhd (its truth DIR/part_truth.json),
+// written once for the suite; Suite, the derived fixture, gives each suite its own.
+template <typename Suite>
+class PhantomSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    phantom_ = writePhantom(*dir_, "part", 64);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override { ASSERT_FALSE(phantom_.empty()) << "ctvdb phantom failed"; }
+  inline static TempDir* dir_ = nullptr;
+  inline static std::string phantom_;
+};
 
 }  // namespace ctvdb::test
