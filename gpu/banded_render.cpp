@@ -9,13 +9,15 @@
 namespace ctvdb::gpu {
 
 std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderParams& params, double bandMs,
-                                   BandCost& cost, const std::function<bool()>& stop) {
+                                   BandCost& cost, const std::function<bool()>& stop, DrawLock* drawLock) {
   const int width = std::max(1, params.width), height = std::max(1, params.height);
   double worst = std::max(cost.msPerPixel, 1e-7), seen = 0.0;
   std::optional<Image> image;
   glEnable(GL_SCISSOR_TEST);
   for (int y = 0; y < height;) {  // GL's rows, from the bottom
     const int rows = std::clamp(static_cast<int>(bandMs / (worst * width)), 1, height - y);
+    std::unique_lock<DrawLock> band;
+    if (drawLock) band = std::unique_lock<DrawLock>(*drawLock);
     glScissor(0, y, width, rows);
     const auto t0 = std::chrono::steady_clock::now();
     if (y + rows < height) {
@@ -24,6 +26,7 @@ std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderP
     } else {
       image = raycaster.render(params);  // the last band, and the read-back of the whole frame
     }
+    if (band) band.unlock();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     seen = std::max(seen, ms / (double(rows) * width));
     worst = std::max(worst, seen);

@@ -13,6 +13,7 @@
 #include <functional>
 #include <optional>
 
+#include "gpu/draw_lock.h"
 #include "gpu/gl_raycaster.h"
 
 namespace ctvdb::gpu {
@@ -21,8 +22,11 @@ struct BandCost {
   double msPerPixel = 2e-4;  // in: the prior (e.g. the last frame's); out: this frame's costliest band
 };
 
-// Returns the image, or nothing when `stop` returned true between two bands.
+// Returns the image, or nothing when `stop` returned true between two bands. `drawLock`, when
+// given, is held for each band (drawn and finished) and released between them, when `stop` is
+// asked (gpu/draw_lock.h).
 std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderParams& params, double bandMs,
-                                   BandCost& cost, const std::function<bool()>& stop = {});
+                                   BandCost& cost, const std::function<bool()>& stop = {},
+                                   DrawLock* drawLock = nullptr);
 
 }  // namespace ctvdb::gpu

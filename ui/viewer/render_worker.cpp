@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "gpu/banded_render.h"
+#include "gpu/draw_lock.h"
 #include "ui/viewer/gl_texture.h"
 
 namespace ctvdb::viewer {
@@ -92,13 +93,17 @@ void RenderWorker::loop() {
       drawingFull_ = !job.second.coarse;
     }
     try {
-      applyScene(job.first);
+      {
+        std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());  // uploads
+        applyScene(job.first);
+      }
       if (!raycaster_) throw std::runtime_error(status().error.empty() ? "no scan" : status().error);
       const auto t0 = std::chrono::steady_clock::now();
       // Full-step frames give up as soon as the UI wants another; coarse ones are always shown.
       const bool coarse = job.second.coarse;
       const std::optional<gpu::Image> image =
-          gpu::renderInBands(*raycaster_, job.second.params, coarse ? kCoarseBandMs : kBandMs, bandCost_[coarse ? 1 : 0], [&] { return !coarse && superseded(); });
+          gpu::renderInBands(*raycaster_, job.second.params, coarse ? kCoarseBandMs : kBandMs, bandCost_[coarse ? 1 : 0], [&] { return !coarse && superseded(); },
+                              &gpu::drawLock());
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (image) {
         publish(*image, job.second, ms);
@@ -125,11 +130,14 @@ void RenderWorker::loop() {
     }
     glfwPostEmptyEvent();  // wakes the UI thread if it sleeps waiting for input
   }
-  raycaster_.reset();
-  for (auto& s : slots_) {
-    deleteSync(s->ready);
-    deleteSync(s->released);
-    s.reset();
+  {
+    std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());
+    raycaster_.reset();
+    for (auto& s : slots_) {
+      deleteSync(s->ready);
+      deleteSync(s->released);
+      s.reset();
+    }
   }
   context_.release();
 }
@@ -182,11 +190,14 @@ void RenderWorker::publish(const gpu::Image& image, const RenderRequest& request
   }
   Slot& s = *slots_[static_cast<std::size_t>(target)];
   if (s.released) glClientWaitSync(s.released, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000ull);
-  deleteSync(s.released);
-  s.texture.upload(image.width, image.height, image.rgba);
-  deleteSync(s.ready);
-  s.ready = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-  glFlush();
+  {
+    std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());
+    deleteSync(s.released);
+    s.texture.upload(image.width, image.height, image.rgba);
+    deleteSync(s.ready);
+    s.ready = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    glFlush();
+  }
   RenderedFrame f;
   f.texture = s.texture.id();
   f.width = image.width;

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
+#include "gpu/draw_lock.h"
 #include "io/png_writer.h"
 #include "ui/viewer/gl_texture.h"
 #include "ui/viewer/key_map.h"
@@ -106,7 +108,11 @@ int ViewerApp::run() {
                       frameIndex_ > 2;
     if (idle) glfwWaitEventsTimeout(state_->pre.busy() || view3d_->lastCoarse() ? 0.03 : 0.1);
     else glfwPollEvents();
-    frame();
+    {
+      // The render worker draws between this frame's GL work (gpu/draw_lock.h).
+      std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());
+      frame();
+    }
     recordFrame(std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), idle);
     ++frameIndex_;
     if (options_.maxFrames > 0 && frameIndex_ >= options_.maxFrames) state_->quit = true;
