@@ -64,6 +64,9 @@ struct RenderBenchArgs {
   int warmup = 2;
   bool json = false;
   bool noVtk = false;
+  // Also the 2D TF modes: gm2d and gm2d-shaded, lh and lh-shaded (the LH values computed first),
+  // fs and fs-shaded (the feature size computed first), each with a 2D TF of its own.
+  bool allModes = false;
 };
 void benchRender(const RenderBenchArgs& a);
 

@@ -25,7 +25,10 @@
 #include "gpu/reference_raycaster.h"
 #include "io/atomic_file.h"
 #include "io/transfer_function_2d.h"
+#include "gpu/aux_volumes.h"
+#include "sparse/feature_size.h"
 #include "sparse/lh.h"
+#include "sparse/pore_defaults.h"
 
 namespace ctvdb::bench {
 namespace {
@@ -125,6 +128,61 @@ io::TransferFunction2D defaultLhTf() {  // the material side of a boundary warm,
   return tf;
 }
 
+// gm2d: the material side of the density axis at every gradient magnitude.
+io::TransferFunction2D defaultGm2dTf() {
+  io::TransferFunction2D tf;
+  tf.widgets = {io::Widget::make(io::WidgetKind::Solid, 110, 0, 146, 256, {0.8, 0.8, 0.9, 0.3})};
+  return tf;
+}
+
+// fs: every size bin (rows 1..254 of the canvas, as ui/panel's poreSizeTf2d), yellow.
+io::TransferFunction2D defaultFsTf() {
+  io::TransferFunction2D tf;
+  tf.widgets = {io::Widget::make(io::WidgetKind::Solid, 0, 1, 256, 254, {1.0, 0.85, 0.2, 0.8})};
+  return tf;
+}
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+nlohmann::json timeMode(gpu::GlRaycaster& gl, render::RenderParams p, render::RenderMode mode, const FrameTiming& timing) {
+  p.mode = mode;
+  p.skipping = true;
+  const double on = medianFrameMs(gl, p, timing);
+  const auto atlas = gl.atlas().stats();
+  p.skipping = false;
+  const double off = medianFrameMs(gl, p, timing);
+  nlohmann::json r;
+  r["ms_skipping"] = on;
+  r["ms_no_skipping"] = off;
+  r["speedup_skipping"] = off / on;
+  r["active_leaves"] = atlas.activeLeaves;
+  r["resident_bricks"] = atlas.residentBricks;
+  r["atlas_bytes"] = atlas.atlasBytes;
+  r["atlas_overhead"] = atlas.overhead();
+  return r;
+}
+
+// The 2D TF modes, each pair after its 2D TF and aux volume; the CPU seconds of the aux volumes.
+void timeTf2dModes(const sparse::Volume& v, const sparse::ScanAnalysis& analysis, gpu::GlRaycaster& gl,
+                   const render::RenderParams& base, const FrameTiming& timing, nlohmann::json& j) {
+  using render::RenderMode;
+  gl.setTransferFunction2D(defaultGm2dTf());
+  for (RenderMode m : {RenderMode::Gm2d, RenderMode::Gm2dShaded}) j[render::toString(m)] = timeMode(gl, base, m, timing);
+  auto t0 = Clock::now();
+  const gpu::LhPairVolume lh = gpu::denseLhPair(sparse::computeLh(v, sparse::LhOptions{}, nullptr, &analysis.histograms));
+  j["lh_seconds"] = secondsSince(t0);
+  gl.setTransferFunction2D(defaultLhTf());
+  gl.setLhVolume(lh);
+  for (RenderMode m : {RenderMode::Lh, RenderMode::LhShaded}) j[render::toString(m)] = timeMode(gl, base, m, timing);
+  t0 = Clock::now();
+  const sparse::PoreSettings settings = sparse::derivePoreSettings(analysis.histograms, v.scan().voxelCount());
+  const gpu::SizeBinVolume bins = gpu::denseSizeBins(sparse::computeFeatureSize(v, analysis.stats, settings.features));
+  j["feature_size_seconds"] = secondsSince(t0);
+  gl.setTransferFunction2D(defaultFsTf());
+  gl.setFeatureSize(bins);
+  for (RenderMode m : {RenderMode::Fs, RenderMode::FsShaded}) j[render::toString(m)] = timeMode(gl, base, m, timing);
+}
+
 }  // namespace
 
 void benchRender(const RenderBenchArgs& a) {
@@ -144,24 +202,9 @@ void benchRender(const RenderBenchArgs& a) {
   j["step_voxels"] = base.stepVoxels;
   j["frames"] = a.frames;
   for (render::RenderMode m :
-       {render::RenderMode::Iso, render::RenderMode::Dvr, render::RenderMode::DvrShaded, render::RenderMode::GmModulated}) {
-    render::RenderParams p = base;
-    p.mode = m;
-    p.skipping = true;
-    const double on = medianFrameMs(gl, p, timing);
-    const auto atlas = gl.atlas().stats();
-    p.skipping = false;
-    const double off = medianFrameMs(gl, p, timing);
-    nlohmann::json r;
-    r["ms_skipping"] = on;
-    r["ms_no_skipping"] = off;
-    r["speedup_skipping"] = off / on;
-    r["active_leaves"] = atlas.activeLeaves;
-    r["resident_bricks"] = atlas.residentBricks;
-    r["atlas_bytes"] = atlas.atlasBytes;
-    r["atlas_overhead"] = atlas.overhead();
-    j[render::toString(m)] = r;
-  }
+       {render::RenderMode::Iso, render::RenderMode::Dvr, render::RenderMode::DvrShaded, render::RenderMode::GmModulated})
+    j[render::toString(m)] = timeMode(gl, base, m, timing);
+  if (a.allModes) timeTf2dModes(v, analysis, gl, base, timing, j);
   const std::string script = vtkScript();
   if (!a.noVtk && !script.empty() && vtkAvailable()) {
     nlohmann::json vtk = vtkRun(v, tf, base, a, script);
@@ -183,9 +226,10 @@ void benchRender(const RenderBenchArgs& a) {
   std::printf("%s, %dx%d, step %g, %s, %d threads\n", a.scan.path.c_str(), base.width, base.height, base.stepVoxels,
               j["gl"].get<std::string>().c_str(), threadsInForce());
   std::printf("%-14s %12s %12s %9s\n", "mode", "ms skipping", "ms no skip", "speedup");
-  for (const char* mode : {"iso", "dvr", "dvr-shaded", "gm-modulated"})
-    std::printf("%-14s %12.1f %12.1f %8.2fx\n", mode, j[mode]["ms_skipping"].get<double>(),
-                j[mode]["ms_no_skipping"].get<double>(), j[mode]["speedup_skipping"].get<double>());
+  for (const char* mode : {"iso", "dvr", "dvr-shaded", "gm-modulated", "gm2d", "gm2d-shaded", "lh", "lh-shaded", "fs", "fs-shaded"})
+    if (j.contains(mode))
+      std::printf("%-14s %12.1f %12.1f %8.2fx\n", mode, j[mode]["ms_skipping"].get<double>(),
+                  j[mode]["ms_no_skipping"].get<double>(), j[mode]["speedup_skipping"].get<double>());
   std::printf("vtk: %s\n", j["vtk"].dump().c_str());
 }
 

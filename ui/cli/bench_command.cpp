@@ -101,6 +101,9 @@ void addRenderBenches(CLI::App& benches) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", a->json, "Print one JSON object keyed by mode");
   cmd->add_flag("--no-vtk", a->noVtk, "Skip the VTK comparison");
+  cmd->add_flag("--all-modes", a->allModes,
+                "Also gm2d, gm2d-shaded, lh, lh-shaded, fs and fs-shaded (computes the LH values and the feature size "
+                "first; their CPU seconds are in the output)");
   cmd->callback([a] {
     checkRenderSize(a->frame);
     bench::benchRender(*a);
