@@ -32,11 +32,13 @@ struct PoreSettings {
 PoreSettings derivePoreSettings(const Histograms& histograms, std::int64_t voxelCount);
 
 // --threshold: the pores' surface, as its fraction of the way from the gas level to the local
-// material level, (T - air) / (material - air); each candidate is measured at that local
-// threshold. The candidates themselves stay those of the derived threshold, and so does the
-// empirical null: a threshold moved by 5 % of the gap changes porosity by under 0.5 % and the
-// count by under 5 % at all but the noisiest simulated level (README: Validation), where a
-// threshold that also moved the candidates raised the derived cut with the noise it let in.
+// material level, (T - air) / (material - air); each pore's voxels, volume and shape are measured
+// at that local threshold. The candidates stay those of the derived threshold, and each is judged
+// (its significance) at the derived local threshold, where the empirical null is measured too
+// (PoreOptions::detectionIsoFraction): what counts as a pore is the detection's, only its surface
+// follows the threshold. When the threshold also moved the candidates, the noisiest simulated
+// level's derived cut rose with the noise it let in; when it also moved the judgement, its count
+// moved by -4.8 % / -5.7 % at -5 % / +5 % of the gap (README: Validation).
 void setPoreThreshold(PoreSettings& settings, double threshold);
 
 }  // namespace ctvdb::sparse

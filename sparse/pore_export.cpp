@@ -160,7 +160,8 @@ nlohmann::json poreSignificanceJson(const PoreSearch& search) {
           {"min_significance", search.minSignificance},
           {"min_significance_derived", search.minSignificanceDerived},
           {"expected_false_pores", search.expectedFalsePores},
-          {"iso_fraction", settings.pores.isoFraction}};
+          {"iso_fraction", settings.pores.isoFraction},
+          {"detection_iso_fraction", settings.pores.detectionIsoFraction}};
 }
 
 nlohmann::json poreSettingsJson(const PoreSearch& search) {

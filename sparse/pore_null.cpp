@@ -9,7 +9,7 @@ namespace {
 
 CandidateLevels baseLevels(const PoreOptions& options, const FeatureSize& features) {
   CandidateLevels levels;
-  levels.isoFraction = options.isoFraction;
+  levels.isoFraction = options.detectionIsoFraction;
   levels.sigma = options.noiseSigma > 0 ? options.noiseSigma : 1e-6 * std::abs(options.materialLevel - options.airLevel);
   levels.connectivity26 = features.options().connectivity26;
   return levels;

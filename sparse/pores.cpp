@@ -179,6 +179,44 @@ void finishPores(std::vector<Pore>& pores, const std::vector<const MeasuredCandi
   }
 }
 
+// The candidates of `set` judged at the detection fraction. Where the measurement fraction differs
+// (a threshold the user moved), those significant enough are measured again at it: their voxels,
+// volume and shape from there, their significance and the noise it was judged against from the
+// judgement (the one the null was measured at). Candidates absent at the measurement fraction
+// are dropped.
+std::vector<MeasuredCandidate> judgeAndMeasure(ScanChunks& chunks, const ChunkPlan& plan, const CandidateSet& set,
+                                               CandidateLevels levels, const PoreOptions& options,
+                                               io::Interrupter* progress) {
+  levels.isoFraction = options.detectionIsoFraction;
+  std::vector<MeasuredCandidate> judged = measureCandidates(chunks, plan, set, levels, options.noise, progress);
+  if (options.isoFraction == options.detectionIsoFraction) return judged;
+  CandidateSet again = set;
+  again.regions.clear();
+  std::vector<const MeasuredCandidate*> significant;
+  for (const auto& m : judged)
+    if (m.measure.present && m.measure.significance >= options.minSignificance) significant.push_back(&m);
+  std::sort(significant.begin(), significant.end(),
+            [](const MeasuredCandidate* a, const MeasuredCandidate* b) { return a->region < b->region; });
+  for (const auto* m : significant) again.regions.push_back(m->region);
+  levels.isoFraction = options.isoFraction;
+  levels.gasFractionFrom = -std::numeric_limits<double>::infinity();  // each is a pore: shapes below
+  std::vector<MeasuredCandidate> measured = measureCandidates(chunks, plan, again, levels, options.noise, progress);
+  std::vector<MeasuredCandidate> out;
+  for (auto& m : measured) {
+    const auto it = std::lower_bound(significant.begin(), significant.end(), m.region,
+                                     [](const MeasuredCandidate* a, std::uint32_t r) { return a->region < r; });
+    if (!m.measure.present || it == significant.end() || (*it)->region != m.region) continue;
+    const CandidateMeasure& judgement = (*it)->measure;
+    m.measure.significance = judgement.significance;
+    m.measure.depth = judgement.depth;
+    m.measure.localSigma = judgement.localSigma;
+    m.measure.correlationVolume = judgement.correlationVolume;
+    if (!(judgement.significance >= options.shapeFrom)) m.hasShape = false;
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Pore> findPores(const Volume& volume, const FeatureSize& fs, const PoreOptions& options,
@@ -193,17 +231,16 @@ std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const Fea
   CandidateLevels levels;
   levels.gasFallback = options.airLevel;
   levels.materialFallback = options.materialLevel;
-  levels.isoFraction = options.isoFraction;
   levels.sigma = options.noiseSigma > 0 ? options.noiseSigma : 1e-6 * std::abs(options.materialLevel - options.airLevel);
   levels.connectivity26 = fs.options().connectivity26;
   levels.gasFractionFrom = std::max(options.shapeFrom, options.minSignificance);
   if (progress) progress->start("Measuring pores");
   std::vector<MeasuredCandidate> measured =
-      measureCandidates(chunks, plan, poreCandidates(fs, CandidateKind::Pore, &fs), levels, options.noise, progress);
+      judgeAndMeasure(chunks, plan, poreCandidates(fs, CandidateKind::Pore, &fs), levels, options, progress);
   if (lower) {
     if (progress) progress->start("Measuring pores joined to the outside air");
-    std::vector<MeasuredCandidate> pockets = measureCandidates(
-        chunks, plan, poreCandidates(*lower, CandidateKind::Pocket, &fs), levels, options.noise, progress);
+    std::vector<MeasuredCandidate> pockets =
+        judgeAndMeasure(chunks, plan, poreCandidates(*lower, CandidateKind::Pocket, &fs), levels, options, progress);
     measured.insert(measured.end(), std::make_move_iterator(pockets.begin()), std::make_move_iterator(pockets.end()));
     std::stable_sort(measured.begin(), measured.end(),
                      [](const MeasuredCandidate& a, const MeasuredCandidate& b) { return a.firstVoxel < b.firstVoxel; });

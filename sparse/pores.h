@@ -66,7 +66,12 @@ struct Pore {
 struct PoreOptions {
   double airLevel = 0.0;       // A for pores too small to have an interior
   double materialLevel = 1.0;  // M where a pore has no material ring (should not happen)
-  double isoFraction = 0.5;    // the local threshold: A + f (M - A)
+  double isoFraction = 0.5;    // the local threshold of the pores' voxels and measures: A + f (M - A)
+  // The local threshold a candidate is judged at: its significance against the empirical null,
+  // which is measured at the same fraction (sparse/pore_null.h). A threshold the user moves
+  // (--threshold, setPoreThreshold) moves isoFraction only, so what counts as a pore stays the
+  // detection's and only its surface, voxels and volume follow the threshold.
+  double detectionIsoFraction = 0.5;
   double noiseSigma = 0.0;     // sigma where the noise model measured nothing (0: noise-free)
   NoiseModel noise;            // measured local sigma and correlation volume
   double minSignificance = -std::numeric_limits<double>::infinity();  // candidates below are dropped

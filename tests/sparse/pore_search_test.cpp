@@ -261,3 +261,41 @@ TEST(PoreSearch, SameForChunksAndThreads) {
     }
   }
 }
+
+// --threshold moves each pore's surface, not its judgement: the pores of a moved threshold are
+// those of the derived one, with the same significance, the same null and cut, and larger (a
+// threshold nearer the material) or smaller voxel sets and volumes.
+TEST(PoreSearch, AMovedThresholdMovesTheSurfaceNotTheJudgement) {
+  Scene s;
+  s.noise = 1500;
+  s.noiseTaps = 2;
+  s.pores = std::vector<Sphere>{{{20, 24, 30}, 2.5}, {{40, 38, 22}, 4.0}, {{30, 45, 7.5 + 3.2}, 3.0}};
+  const sparse::Volume v = render(s);
+  const Found derived = search(v);
+  ASSERT_GE(derived.search.pores.size(), 3u);
+  const sparse::PoreSettings base = sparse::derivePoreSettings(derived.analysis.histograms, v.scan().voxelCount());
+  const double A = base.levels.peaks[0], M = base.levels.peaks[base.levels.mainMaterial];
+  for (const double fraction : {0.4, 0.6}) {
+    SCOPED_TRACE(fraction);
+    sparse::PoreSettings moved = base;
+    sparse::setPoreThreshold(moved, A + fraction * (M - A));
+    const sparse::PoreSearch m = sparse::searchPores(v, derived.analysis.stats, moved);
+    EXPECT_NEAR(m.settings.pores.isoFraction, fraction, 1e-12);
+    EXPECT_EQ(m.settings.pores.detectionIsoFraction, 0.5);
+    EXPECT_EQ(m.minSignificance, derived.search.minSignificance);
+    EXPECT_EQ(m.null.all(), derived.search.null.all());
+    ASSERT_EQ(m.pores.size(), derived.search.pores.size());
+    for (std::size_t i = 0; i < m.pores.size(); ++i) {
+      const sparse::Pore &p = m.pores[i], &q = derived.search.pores[i];
+      EXPECT_EQ(p.significance, q.significance);
+      EXPECT_EQ(p.probability, q.probability);
+      if (fraction > 0.5) {
+        EXPECT_GE(p.voxelList.size(), q.voxelList.size());
+        EXPECT_GT(p.volume, q.volume);
+      } else {
+        EXPECT_LE(p.voxelList.size(), q.voxelList.size());
+        EXPECT_LT(p.volume, q.volume);
+      }
+    }
+  }
+}

@@ -57,8 +57,8 @@ void runPores(const PoreArgs& a) {
   s.features.connectivity26 = a.connectivity == 26;
   s.features.histogram = !a.histogram.empty();  // the density x feature-size histogram only when asked for
   s.minSignificance = a.minSignificance;
-  std::fprintf(stderr, "using: pore threshold %.6g for the candidates, the surface at local ISO %.0f %%, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
-               s.features.thresholds[0], 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
+  std::fprintf(stderr, "using: pore threshold %.6g for the candidates, judged at local ISO %.0f %%, the surface at local ISO %.0f %%, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
+               s.features.thresholds[0], 100.0 * s.pores.detectionIsoFraction, 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
                static_cast<long long>(s.features.maxSize), a.connectivity);
   sparse::PoreSearch search = sparse::searchPores(*scan.chunks, scan.plan, analysis.stats, s, &progress);
   std::fprintf(stderr, "%s\n", search.describe().c_str());
@@ -111,7 +111,7 @@ void addPoresCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-pore-voxels", a->maxVoxels, "Larger regions are too big (default: 10240 or 0.1% of the scan)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--threshold", a->threshold, "The pores' surface, a value as read: each pore is measured at the same fraction of the way from the gas to its local material level (default: midway, ISO 50 %); candidates are found at the derived threshold");
+  cmd->add_option("--threshold", a->threshold, "The pores' surface, a value as read: each pore is measured at the same fraction of the way from the gas to its local material level (default: midway, ISO 50 %); candidates are found, and judged (significance, cut), at the derived threshold");
   cmd->add_option("--min-significance", a->minSignificance,
                   "Keep pores at least this significant, in sigma (default: derived from the scan's empirical null so "
                   "that 0.5 false pores are expected in the whole scan, at least 3)");
