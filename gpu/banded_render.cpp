@@ -7,6 +7,11 @@
 #include <chrono>
 
 namespace ctvdb::gpu {
+namespace {
+
+constexpr double kProbeFraction = 8.0;
+
+}  // namespace
 
 std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderParams& params, double bandMs,
                                    BandCost& cost, const std::function<bool()>& stop, DrawLock* drawLock) {
@@ -15,7 +20,9 @@ std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderP
   std::optional<Image> image;
   glEnable(GL_SCISSOR_TEST);
   for (int y = 0; y < height;) {  // GL's rows, from the bottom
-    const int rows = std::clamp(static_cast<int>(bandMs / (worst * width)), 1, height - y);
+    // The first band is a probe of an eighth: the prior may be another view's or step's.
+    const double budget = y == 0 && cost.probe ? bandMs / kProbeFraction : bandMs;
+    const int rows = std::clamp(static_cast<int>(budget / (worst * width)), 1, height - y);
     std::unique_lock<DrawLock> band;
     if (drawLock) band = std::unique_lock<DrawLock>(*drawLock);
     glScissor(0, y, width, rows);

@@ -118,7 +118,9 @@ class RenderWorker {
   // The worker's own (touched on the worker thread only).
   RenderScene applied_;
   std::unique_ptr<gpu::GlRaycaster> raycaster_;
-  std::array<gpu::BandCost, 2> bandCost_;  // full, coarse: the last such frame's costliest pixels
+  // full, coarse: the last such frame's costliest pixels. A full-step frame probes with a small
+  // first band (its prior is often a coarse frame's view); a coarse one follows the last coarse one.
+  std::array<gpu::BandCost, 2> bandCost_{gpu::BandCost{}, gpu::BandCost{2e-4, false}};
 
   // The frames handed over: three textures, the one shown, the one ready, one to draw into.
   std::array<std::unique_ptr<Slot>, 3> slots_;
