@@ -2,16 +2,6 @@
 
 #include <GLFW/glfw3.h>
 
-#include <algorithm>
-
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
-#endif
-
 namespace ctvdb::gpu {
 
 WorkerGlContext::WorkerGlContext(GlfwContext& share) {
@@ -32,18 +22,5 @@ WorkerGlContext::~WorkerGlContext() {
 
 void WorkerGlContext::makeCurrent() { glfwMakeContextCurrent(window_); }
 void WorkerGlContext::release() { glfwMakeContextCurrent(nullptr); }
-
-bool WorkerGlContext::lowerThreadPriority(int niceness) {
-#ifdef __linux__
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  errno = 0;
-  const int now = getpriority(PRIO_PROCESS, tid);
-  if (errno != 0) return false;
-  return setpriority(PRIO_PROCESS, tid, std::min(19, now + niceness)) == 0;
-#else
-  (void)niceness;
-  return false;
-#endif
-}
 
 }  // namespace ctvdb::gpu

@@ -20,10 +20,6 @@ class WorkerGlContext : public GlContext {
   void makeCurrent() override;  // on the worker thread
   void release();               // on the worker thread: no context current there any more
 
-  // The calling thread's CPU priority lowered by `niceness` (Linux; elsewhere a no-op): the
-  // worker's own CPU work (shader compiles, uploads) then yields to the UI thread. Returns
-  // whether it was lowered.
-  static bool lowerThreadPriority(int niceness = 10);
 
  private:
   ::GLFWwindow* window_ = nullptr;

@@ -80,7 +80,6 @@ RendererStatus RenderWorker::status() const {
 
 void RenderWorker::loop() {
   context_.makeCurrent();
-  lowered_ = gpu::WorkerGlContext::lowerThreadPriority(10);
   for (auto& s : slots_) s = std::make_unique<Slot>();
   for (;;) {
     std::pair<RenderScene, RenderRequest> job;

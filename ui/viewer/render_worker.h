@@ -92,7 +92,6 @@ class RenderWorker {
   RendererStatus status() const;
   bool busy() const { return busy_.load(); }                 // a request pending or being drawn
   bool drawingFull() const { return drawingFull_.load(); }   // a full-step frame being drawn now
-  bool priorityLowered() const { return lowered_.load(); }
   // The raster time a band aims at: a full-step frame's, and a coarse one's (progressive
   // refinement: a few bands, so the view keeps up with the camera).
   static constexpr double kBandMs = 12.0, kCoarseBandMs = 30.0;
@@ -112,7 +111,6 @@ class RenderWorker {
   bool stop_ = false;
   std::optional<std::pair<RenderScene, RenderRequest>> pending_;
   std::atomic<bool> busy_{false}, drawingFull_{false};
-  std::atomic<bool> lowered_{false};
   RendererStatus status_;
 
   // The worker's own (touched on the worker thread only).

@@ -40,7 +40,6 @@ class View3d {
   double lastRenderMs() const { return shown_ ? shown_->renderMs : 0.0; }
   bool lastCoarse() const { return shown_ && shown_->request.coarse; }
   const render::RenderParams* shownParams() const { return shown_ ? &shown_->request.params : nullptr; }
-  bool priorityLowered() const { return worker_->priorityLowered(); }
   // The screen circle of the picked pore in the last frame drawn (centre x, y, radius), if visible.
   std::optional<std::array<double, 3>> poreCircle() const { return poreCircle_; }
 
