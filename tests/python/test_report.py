@@ -145,3 +145,32 @@ class ReportTest(TempDirTest):
         p = run("report", "--help")
         for option in ("--out", "--criteria", "--regions", "--top", "--memory-budget-mb", "--min-pore-voxels"):
             self.assertIn(option, p.stdout)
+
+
+class ReportSourceTest(TempDirTest):
+    """The scanner's metadata (issue 17 item 9) in the report's facts about the scan."""
+
+    def test_a_nikon_scans_voltage_and_current_are_in_the_facts(self):
+        from ctvdb.report.facts import scan_facts
+        path = phantom(self.tmp, "bracket", dims=(32, 32, 24), seed=3)
+        os.rename(os.path.join(self.tmp, "bracket.raw"), os.path.join(self.tmp, "bracket.vol"))
+        header = os.path.join(self.tmp, "bracket.xtekVolume")
+        with open(header, "w") as f:
+            f.write("[XTekCT]\nName=bracket\nVoxelsX=32\nVoxelsY=32\nVoxelsZ=24\nVoxelSizeX=0.05\nVoxelSizeY=0.05\n"
+                    "VoxelSizeZ=0.06\nXraykV=160\nXrayuA=62\n")
+        scan = ctvdb.open(header, no_cache=True)
+        rows = dict(scan_facts(scan, scan.materials()))
+        self.assertEqual(rows["scanner: voltage_kv"], "160")
+        self.assertEqual(rows["scanner: current_ua"], "62")
+        self.assertEqual(rows["scanner: name"], "bracket")
+        self.assertEqual(rows["scanner: manufacturer"], "Nikon Metrology")
+        plain = ctvdb.open(phantom(self.tmp, "plain", dims=(32, 32, 24), seed=3), no_cache=True)
+        self.assertEqual([k for k, _ in scan_facts(plain, plain.materials()) if k.startswith("scanner")], [])
+
+    def test_personal_fields_are_counted_not_shown(self):
+        from ctvdb.report.facts import source_facts
+        rows = source_facts({"voltage_kv": "150", "hidden_personal_fields": ["patient_name", "patient_id"]})
+        self.assertEqual(rows[0], ("scanner: voltage_kv", "150"))
+        self.assertEqual(rows[1][0], "scanner: personal fields")
+        self.assertIn("2 hidden (patient_name, patient_id;", rows[1][1])
+        self.assertNotIn("hidden_personal_fields", [k for k, _ in rows])

@@ -1,5 +1,7 @@
 """What the report says about the scan: dims, spacing, type, size on disk, value range,
-material levels, content hash."""
+material levels, content hash, and what the scanner's software recorded (``info["source"]``:
+voltage, current, voxel size, date, the DICOM component fields; personal fields are only counted,
+as ``ctvdb info`` shows them only with ``--show-personal``)."""
 from __future__ import annotations
 
 import os
@@ -54,4 +56,14 @@ def scan_facts(scan, materials: Dict) -> List[Tuple[str, str]]:
         ("values", f"{info['min']:.6g} .. {info['max']:.6g}"),
         ("material levels", f"peaks {peaks} (air first); thresholds {thresholds}; noise σ {materials['noise_sigma']:.4g}"),
         ("content hash", scan.content_hash + " (XXH3 of the voxels, geometry and options)"),
-    ]
+    ] + source_facts(info.get("source") or {})
+
+
+def source_facts(source: Dict) -> List[Tuple[str, str]]:
+    """One row per field the scanner's software recorded, then the count of personal ones hidden."""
+    hidden = source.get("hidden_personal_fields") or []
+    rows = [(f"scanner: {key}", str(value)) for key, value in sorted(source.items()) if key != "hidden_personal_fields"]
+    if hidden:
+        rows.append(("scanner: personal fields", f"{len(hidden)} hidden ({', '.join(hidden)}; "
+                                                  "ctvdb info --show-personal shows them)"))
+    return rows
