@@ -67,11 +67,19 @@ namespace {
 
 std::shared_ptr<NativeScan> openScan(const std::string& path, const std::vector<std::int64_t>& dims,
                                      const std::string& type, const std::vector<double>& spacing,
-                                     const std::string& endian, std::int64_t headerBytes, std::optional<double> air,
-                                     bool noCache, bool noLod, bool quantize, const std::string& nonFinite,
-                                     std::int64_t memoryBudgetMb, const py::object& progress) {
+                                     const std::string& endian, bool endianOverrides, const std::vector<double>& origin,
+                                     const std::vector<std::int64_t>& crop, const std::vector<double>& cropWorld,
+                                     int downsample, const std::string& series, std::int64_t headerBytes,
+                                     std::optional<double> air, bool noCache, bool noLod, bool quantize,
+                                     const std::string& nonFinite, std::int64_t memoryBudgetMb, const py::object& progress) {
   if (!dims.empty() && dims.size() != 3) throw std::invalid_argument("dims: give three numbers, X Y Z");
   if (!spacing.empty() && spacing.size() != 3) throw std::invalid_argument("spacing: give three numbers, SX SY SZ");
+  if (!origin.empty() && origin.size() != 3) throw std::invalid_argument("origin: give three numbers, OX OY OZ");
+  if (!crop.empty() && crop.size() != 6) throw std::invalid_argument("crop: give six numbers, I0 J0 K0 I1 J1 K1");
+  if (!cropWorld.empty() && cropWorld.size() != 6)
+    throw std::invalid_argument("crop_world: give six numbers, X0 Y0 Z0 X1 Y1 Z1");
+  if (!crop.empty() && !cropWorld.empty()) throw std::invalid_argument("crop, crop_world: give one of them");
+  if (downsample < 1) throw std::invalid_argument("downsample: must be at least 1");
   if (endian != "little" && endian != "big") throw std::invalid_argument("endian: little or big");
   if (nonFinite != "refuse" && nonFinite != "zero" && nonFinite != "clamp")
     throw std::invalid_argument("nonfinite: refuse, zero or clamp");
@@ -82,6 +90,12 @@ std::shared_ptr<NativeScan> openScan(const std::string& path, const std::vector<
   r.type = type;
   r.spacing = spacing;
   r.endian = endian;
+  r.endianOverrides = endianOverrides;
+  r.origin = origin;
+  r.crop = crop;
+  r.cropWorld = cropWorld;
+  r.downsample = downsample;
+  r.series = series;
   r.headerBytes = headerBytes;
   r.air = air;
   r.noCache = noCache;
@@ -192,7 +206,8 @@ void bindScan(py::module_& m) {
       .def("histograms", &histograms, py::arg("progress") = py::none())
       .def("materials", &materials, py::arg("progress") = py::none());
   m.def("open_scan", &openScan, py::arg("path"), py::arg("dims"), py::arg("type"), py::arg("spacing"),
-        py::arg("endian"), py::arg("header_bytes"), py::arg("air"), py::arg("no_cache"), py::arg("no_lod"),
+        py::arg("endian"), py::arg("endian_overrides"), py::arg("origin"), py::arg("crop"), py::arg("crop_world"),
+        py::arg("downsample"), py::arg("series"), py::arg("header_bytes"), py::arg("air"), py::arg("no_cache"), py::arg("no_lod"),
         py::arg("quantize"), py::arg("nonfinite"), py::arg("memory_budget_mb"), py::arg("progress"));
 }
 

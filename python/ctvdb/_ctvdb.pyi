@@ -45,8 +45,9 @@ class NativeScan:
     def materials(self, progress: Progress = None) -> Dict[str, Any]: ...
 
 
-def open_scan(path: str, dims: List[int], type: str, spacing: List[float], endian: str, header_bytes: int,
-              air: Optional[float], no_cache: bool, no_lod: bool, quantize: bool, nonfinite: str,
+def open_scan(path: str, dims: List[int], type: str, spacing: List[float], endian: str, endian_overrides: bool,
+              origin: List[float], crop: List[int], crop_world: List[float], downsample: int, series: str,
+              header_bytes: int, air: Optional[float], no_cache: bool, no_lod: bool, quantize: bool, nonfinite: str,
               memory_budget_mb: int, progress: Progress) -> NativeScan: ...
 
 

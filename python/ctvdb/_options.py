@@ -6,7 +6,8 @@ from __future__ import annotations
 import argparse
 from typing import Any, Dict, List
 
-SCAN_DEFAULTS = {"dims": None, "type": None, "spacing": None, "endian": "little", "header_bytes": 0, "air": None,
+SCAN_DEFAULTS = {"dims": None, "type": None, "spacing": None, "endian": None, "header_bytes": 0, "origin": None,
+                 "crop": None, "crop_world": None, "downsample": 1, "series": "", "air": None,
                  "no_cache": False, "no_lod": False, "quantize": False, "nonfinite": "refuse", "memory_budget_mb": 0}
 PORE_DEFAULTS = {"threshold": None, "min_pore_voxels": None, "max_pore_voxels": None, "min_significance": None,
                  "connectivity": 6}
@@ -36,9 +37,21 @@ def add_scan_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("scan options (as for every ctvdb command that reads a scan)")
     g.add_argument("--dims", type=int, nargs=3, metavar=("X", "Y", "Z"), help="Dimensions of a headerless raw file")
     g.add_argument("--type", help="Voxel type of a headerless raw file: uint8|int16|uint16|float32")
-    g.add_argument("--spacing", type=float, nargs=3, metavar=("SX", "SY", "SZ"), help="Voxel spacing (raw files)")
-    g.add_argument("--endian", choices=("little", "big"), default="little", help="Byte order of a raw file")
+    g.add_argument("--spacing", type=float, nargs=3, metavar=("SX", "SY", "SZ"),
+                   help="Voxel size in world units (mm): replaces the file's")
+    g.add_argument("--origin", type=float, nargs=3, metavar=("OX", "OY", "OZ"),
+                   help="The world position of voxel (0,0,0)'s centre: replaces the file's")
+    g.add_argument("--endian", choices=("little", "big"), default=None,
+                   help="Byte order of raw voxels (default little; replaces a header's)")
     g.add_argument("--header-bytes", type=int, default=0, metavar="N", help="Bytes to skip at the start of a raw file")
+    g.add_argument("--crop", type=int, nargs=6, metavar=("I0", "J0", "K0", "I1", "J1", "K1"),
+                   help="Keep voxels I0..I1, J0..J1, K0..K1 (inclusive), while reading")
+    g.add_argument("--crop-world", type=float, nargs=6, metavar=("X0", "Y0", "Z0", "X1", "Y1", "Z1"),
+                   help="Keep the voxels whose centres are in this world box, while reading")
+    g.add_argument("--downsample", type=positive_int, default=1, metavar="N",
+                   help="Each voxel the mean of an N^3 block, while reading; spacing times N")
+    g.add_argument("--series", default="", metavar="UID",
+                   help="DICOM: the SeriesInstanceUID to read (default: the series with the most slices)")
     g.add_argument("--air", type=float, metavar="BELOW", help="Clamp values below BELOW to the background (lossy)")
     g.add_argument("--no-cache", action="store_true", help="Neither read nor write the analysis cache")
     g.add_argument("--no-lod", action="store_true", help="Do not build the levels of detail on a cache miss")
@@ -71,7 +84,8 @@ def pore_kwargs(args: argparse.Namespace) -> Dict[str, Any]:
 
 def option_args(options: Dict[str, Any]) -> List[str]:
     """The command-line arguments that give these scan and pore options (defaults left out)."""
-    defaults = {"endian": "little", "header_bytes": 0, "nonfinite": "refuse", "memory_budget_mb": 0, "connectivity": 6}
+    defaults = {"header_bytes": 0, "downsample": 1, "series": "", "nonfinite": "refuse", "memory_budget_mb": 0,
+                "connectivity": 6}
     out: List[str] = []
     for key, value in options.items():
         if value is None or value is False or defaults.get(key) == value:

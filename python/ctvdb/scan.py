@@ -15,20 +15,28 @@ _AXES = {"x": 0, "i": 0, "y": 1, "j": 1, "z": 2, "k": 2}
 
 
 def open(path: str, *, dims: Optional[Sequence[int]] = None, type: Optional[str] = None,
-         spacing: Optional[Sequence[float]] = None, endian: str = "little", header_bytes: int = 0,
+         spacing: Optional[Sequence[float]] = None, endian: Optional[str] = None, header_bytes: int = 0,
+         origin: Optional[Sequence[float]] = None, crop: Optional[Sequence[int]] = None,
+         crop_world: Optional[Sequence[float]] = None, downsample: int = 1, series: str = "",
          air: Optional[float] = None, memory_budget_mb: int = 0, no_cache: bool = False, no_lod: bool = False,
          quantize: bool = False, nonfinite: str = "refuse", progress: Progress = None) -> "Scan":
     """Opens a scan as ``ctvdb`` does: any format it reads, with the CLI's options.
 
-    dims, type, spacing, endian, header_bytes: for headerless raw files (``--dims`` ...).
+    dims, type, header_bytes: for headerless raw files (``--dims`` ...). spacing, origin, endian:
+    ``--spacing``, ``--origin``, ``--endian`` (they replace what the file says; endian "little" or
+    "big", default little for raw voxels without a byte order of their own). crop (I0 J0 K0 I1 J1
+    K1, inclusive), crop_world (X0 Y0 Z0 X1 Y1 Z1) and downsample (the mean of N^3 blocks):
+    ``--crop``, ``--crop-world``, ``--downsample``, applied while reading. series: DICOM's
+    ``--series`` (a SeriesInstanceUID; default the series with the most slices).
     air: ``--air`` (values below it clamped to the background; lossy). memory_budget_mb:
     ``--memory-budget-mb`` (0: 3/4 of the machine's RAM); a scan larger than the budget is worked
     on out of core, in chunks. no_cache, no_lod, quantize, nonfinite: as on the CLI.
     Raises ctvdb.InputError ("FILE: PROBLEM") for bad input.
     """
-    native = _ctvdb.open_scan(str(path), list(dims or []), type or "", list(spacing or []), endian, int(header_bytes),
-                              air, bool(no_cache), bool(no_lod), bool(quantize), nonfinite, int(memory_budget_mb),
-                              progress)
+    native = _ctvdb.open_scan(str(path), list(dims or []), type or "", list(spacing or []), endian or "little",
+                              endian is not None, list(origin or []), list(crop or []), list(crop_world or []),
+                              int(downsample), str(series), int(header_bytes), air, bool(no_cache), bool(no_lod),
+                              bool(quantize), nonfinite, int(memory_budget_mb), progress)
     return Scan(native)
 
 

@@ -52,6 +52,32 @@ class ScanTest(TempDirTest):
         with self.assertRaises(ValueError):
             self.scan.slice("w", 0)
 
+    def test_crop_downsample_and_overrides_are_applied_while_reading(self):
+        c = ctvdb.open(self.path, crop=(3, 5, 7, 40, 33, 51), no_cache=True)  # inclusive, as --crop
+        self.assertEqual(c.dims, (38, 29, 45))
+        np.testing.assert_array_equal(c.window(0, 0, 0, *c.dims), self.raw[7:52, 5:34, 3:41])
+        self.assertEqual(json.loads(run("info", self.path, "--crop", 3, 5, 7, 40, 33, 51, "--json").stdout)["dims"],
+                         list(c.dims))
+        d = ctvdb.open(self.path, downsample=4, no_cache=True)
+        sums = self.raw.reshape(14, 4, 16, 4, 18, 4).astype(np.int64).sum(axis=(1, 3, 5))
+        np.testing.assert_array_equal(d.window(0, 0, 0, *d.dims), (sums + 32) // 64)  # the mean, half up
+        self.assertEqual(d.spacing, tuple(4 * s for s in self.scan.spacing))
+        o = ctvdb.open(self.path, spacing=(0.5, 0.5, 2), origin=(1, 2, 3), no_cache=True)
+        self.assertEqual(o.spacing, (0.5, 0.5, 2.0))
+        self.assertEqual(o.info["origin"], [1.0, 2.0, 3.0])
+        org, sp = self.scan.info["origin"], self.scan.spacing
+        lo = [org[a] + (n - 0.25) * sp[a] for a, n in enumerate((3, 5, 7))]
+        hi = [org[a] + (n + 0.25) * sp[a] for a, n in enumerate((40, 33, 51))]
+        w = ctvdb.open(self.path, crop_world=lo + hi, no_cache=True)  # the same voxels as the crop above
+        self.assertEqual(w.dims, c.dims)
+        np.testing.assert_array_equal(w.window(0, 0, 0, *w.dims), c.window(0, 0, 0, *c.dims))
+        for bad in ({"crop": (1, 2, 3)}, {"crop_world": (0, 0, 0)}, {"downsample": 0}, {"origin": (1, 2)},
+                    {"crop": (0, 0, 0, 5, 5, 5), "crop_world": (0, 0, 0, 1, 1, 1)}, {"endian": "middle"}):
+            with self.assertRaises(ValueError, msg=str(bad)):
+                ctvdb.open(self.path, no_cache=True, **bad)
+        with self.assertRaises(ctvdb.InputError):  # outside the scan: the reader's message
+            ctvdb.open(self.path, crop=(0, 0, 0, 500, 10, 10), no_cache=True)
+
     def test_out_of_core_gives_the_same_voxels_and_pores(self):
         chunked = ctvdb.open(self.path, no_cache=True, memory_budget_mb=1)
         self.assertFalse(chunked.in_memory)

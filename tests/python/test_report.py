@@ -143,7 +143,8 @@ class ReportTest(TempDirTest):
 
     def test_help_lists_every_option(self):
         p = run("report", "--help")
-        for option in ("--out", "--criteria", "--regions", "--top", "--memory-budget-mb", "--min-pore-voxels"):
+        for option in ("--out", "--criteria", "--regions", "--top", "--memory-budget-mb", "--min-pore-voxels", "--crop",
+                       "--crop-world", "--downsample", "--origin", "--series"):
             self.assertIn(option, p.stdout)
 
 
