@@ -1,6 +1,7 @@
 #include "io/dicom_reader.h"
 
 #include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcpxitem.h>
 #include <dcmtk/dcmdata/dcrledrg.h>
 #include <dcmtk/dcmdata/dctk.h>
 #include <dcmtk/dcmjpeg/djdecode.h>
@@ -96,6 +97,36 @@ class DicomSource final : public SliceSource {
     return file_->getDataset();
   }
 
+  // DCMTK 3.6.7's RLE decoder reads out of bounds on a fragment whose header's segment offsets lie
+  // outside it (found by fuzz_dicom), so every fragment's header (PS3.5 Annex G.5: 16 little-endian
+  // uint32, the segment count, then the offsets) is checked first: one segment per byte of a
+  // sample, the first at 64, each after the one before and inside the fragment.
+  static void checkRleFragments(DcmPixelData& pixels, const std::string& file, unsigned segments) {
+    DcmPixelSequence* sequence = nullptr;
+    if (pixels.getEncapsulatedRepresentation(EXS_RLELossless, nullptr, sequence).bad() || !sequence)
+      throw InputError(file, "RLE pixel data without its fragments");
+    for (unsigned long i = 1; i < sequence->card(); ++i) {
+      DcmPixelItem* item = nullptr;
+      Uint8* data = nullptr;
+      const std::string which = "RLE fragment " + std::to_string(i);
+      if (sequence->getItem(item, i).bad() || !item || item->getUint8Array(data).bad() || !data)
+        throw InputError(file, which + " cannot be read");
+      const Uint32 length = item->getLength();
+      if (length < 64) throw InputError(file, which + " is shorter than its 64-byte header");
+      auto word = [&](int k) {
+        return Uint32(data[4 * k]) | Uint32(data[4 * k + 1]) << 8 | Uint32(data[4 * k + 2]) << 16 | Uint32(data[4 * k + 3]) << 24;
+      };
+      if (word(0) != segments)
+        throw InputError(file, which + " has " + std::to_string(word(0)) + " segments, not " + std::to_string(segments));
+      for (unsigned k = 0; k < segments; ++k) {
+        const Uint32 offset = word(1 + static_cast<int>(k));
+        if ((k == 0 && offset != 64) || (k > 0 && offset <= word(static_cast<int>(k))) || offset >= length)
+          throw InputError(file, which + ": segment " + std::to_string(k + 1) + " starts at " + std::to_string(offset) +
+                                     ", outside the fragment's " + std::to_string(length) + " bytes or out of order");
+      }
+    }
+  }
+
   void decode(const DicomFrame& f) {
     DcmDataset* ds = dataset(f.file);
     DcmElement* element = nullptr;
@@ -115,6 +146,7 @@ class DicomSource final : public SliceSource {
         static_cast<std::uint64_t>(length) < (static_cast<std::uint64_t>(f.frame) + 1) * size)
       throw InputError(f.file, "truncated pixel data: frame " + std::to_string(f.frame) + " of " + std::to_string(size) +
                                    " bytes is not in its " + std::to_string(length) + " bytes");
+    if (DcmXfer(ds->getOriginalXfer()).getXfer() == EXS_RLELossless) checkRleFragments(*pixels, f.file, s_.bitsAllocated / 8);
     frame_.resize(frameBytes_);
     // DCMTK wants an odd frame size rounded up to even (it may swap bytes in place).
     std::vector<unsigned char> buffer(size + (size & 1u));

@@ -6,8 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -100,6 +102,25 @@ TEST(DicomReader, CompressedTransferSyntaxes) {
     make(dir, std::string("dicom_codec_") + codec);
     expectSample(dir, std::string("dicom_codec_") + codec);
   }
+}
+
+// DCMTK's RLE decoder reads out of bounds on segment offsets outside the fragment (fuzz_dicom):
+// the reader checks each fragment's RLE header first and names the file and the segment.
+TEST(DicomReader, RleSegmentOffsetOutsideItsFragmentIsAnError) {
+  test::TempDir dir;
+  make(dir, "dicom_codec_rle");
+  std::string first;
+  for (const auto& e : std::filesystem::directory_iterator(dir.file("dicom_codec_rle")))
+    if (first.empty() || e.path().string() < first) first = e.path().string();
+  std::vector<unsigned char> bytes = test::readBytes(first);
+  const unsigned char header[] = {2, 0, 0, 0, 64, 0, 0, 0};  // 2 segments (16-bit), the first at 64
+  const auto at = std::search(bytes.begin(), bytes.end(), std::begin(header), std::end(header));
+  ASSERT_NE(at, bytes.end()) << "no RLE header in " << first;
+  const std::size_t second = static_cast<std::size_t>(at - bytes.begin()) + 8;
+  for (int b = 0; b < 4; ++b) bytes[second + b] = 0xF0;  // segment 2 at 4042322160
+  test::writeBytes(first, bytes.data(), bytes.size());
+  expectError([&] { readAll(*io::openScan(dir.file("dicom_codec_rle"))); }, first,
+              ": segment 2 starts at 4042322160, outside the fragment's");
 }
 
 TEST(DicomReader, GapIsAnErrorNamingTheFile) {
