@@ -235,13 +235,22 @@ TEST(PoreSearch, EmpiricalNullPredictsFalsePores) {
   EXPECT_LE(derived.search.pores.size(), 2u) << derived.search.describe();
 }
 
-// Chunks, threads: the same pores, bit for bit.
-TEST(PoreSearch, SameForChunksAndThreads) {
+namespace {
+
+// The three pores, in noise correlated over two taps, that the chunk and threshold tests share.
+Scene threePoresInCorrelatedNoise() {
   Scene s;
   s.noise = 1500;
   s.noiseTaps = 2;
   s.pores = std::vector<Sphere>{{{20, 24, 30}, 2.5}, {{40, 38, 22}, 4.0}, {{30, 45, 7.5 + 3.2}, 3.0}};
-  const sparse::Volume v = render(s);
+  return s;
+}
+
+}  // namespace
+
+// Chunks, threads: the same pores, bit for bit.
+TEST(PoreSearch, SameForChunksAndThreads) {
+  const sparse::Volume v = render(threePoresInCorrelatedNoise());
   const Found whole = search(v);
   ASSERT_GE(whole.search.pores.size(), 3u);
   const auto chunks = sparse::memoryChunks(v);
@@ -266,11 +275,7 @@ TEST(PoreSearch, SameForChunksAndThreads) {
 // those of the derived one, with the same significance, the same null and cut, and larger (a
 // threshold nearer the material) or smaller voxel sets and volumes.
 TEST(PoreSearch, AMovedThresholdMovesTheSurfaceNotTheJudgement) {
-  Scene s;
-  s.noise = 1500;
-  s.noiseTaps = 2;
-  s.pores = std::vector<Sphere>{{{20, 24, 30}, 2.5}, {{40, 38, 22}, 4.0}, {{30, 45, 7.5 + 3.2}, 3.0}};
-  const sparse::Volume v = render(s);
+  const sparse::Volume v = render(threePoresInCorrelatedNoise());
   const Found derived = search(v);
   ASSERT_GE(derived.search.pores.size(), 3u);
   const sparse::PoreSettings base = sparse::derivePoreSettings(derived.analysis.histograms, v.scan().voxelCount());
