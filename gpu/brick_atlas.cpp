@@ -10,6 +10,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "gpu/draw_lock.h"
 #include "gpu/leaf_size.h"
 #include "render/frame_geometry.h"
 #include "sparse/block_table.h"
@@ -374,12 +375,13 @@ std::vector<std::int64_t> BrickAtlas::makeRoom(const std::vector<std::int64_t>& 
   return keys;
 }
 
-// Fills and uploads the missing bricks, level by level, a batch at a time (bounded staging memory).
+// Fills and uploads the missing bricks, level by level, a batch of 32 MB at a time (bounded staging
+// memory), giving the viewer's UI its turn at GL between bricks when it waits (gpu/draw_lock.h).
 void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
   const int stride = slotStride();
   const TexelFormat f = texelFormat(volume_.info().storage);
   const std::size_t perBrick = std::size_t(stride) * stride * stride * f.bytes;
-  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(256) << 20) / perBrick);
+  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / perBrick);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::int64_t nextFree = 0;
   for (int l = 0; l + 1 < static_cast<int>(keyOffset_.size()); ++l) {
@@ -402,6 +404,7 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
           const auto s = slotCoords(slotKeys_.place(key(l, part[n]), &nextFree));
           glTextureSubImage3D(atlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride, f.format,
                               f.type, staging.data() + n * perBrick);
+          drawLock().yieldIfWaiting();  // the viewer's UI between bricks
         }
       }
     });

@@ -12,9 +12,11 @@
 // two bands) queues behind one already waiting (the UI's next frame). std::mutex promises no
 // order, and with it the worker kept the lock for many bands in a row (UI frames of 90-320 ms).
 #pragma once
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <thread>
 
 namespace ctvdb::gpu {
 
@@ -27,10 +29,16 @@ class DrawLock {
   void lock();
   void unlock();
   int waiting() const;  // the threads queued for it now
+  // Held by the calling thread for at least `held`, and another thread waiting: unlock and lock
+  // again, so the waiter has its turn (a long upload gives the UI a frame every `held` or so,
+  // not one between every two pieces). Otherwise nothing. Returns whether it yielded.
+  bool yieldIfWaiting(std::chrono::microseconds held = std::chrono::milliseconds(8));
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable turn_;
+  std::thread::id holder_;
+  std::chrono::steady_clock::time_point lockedAt_;
   std::uint64_t next_ = 0;     // the ticket the next lock() takes
   std::uint64_t serving_ = 0;  // the ticket that holds the lock (or takes it next)
 };

@@ -12,6 +12,7 @@
 #include "gpu/aux_levels.h"
 #include "gpu/block_culling.h"
 #include "gpu/block_culling_2d.h"
+#include "gpu/draw_lock.h"
 #include "gpu/leaf_size.h"
 #include "gpu/preintegration.h"
 #include "gpu/raycast_frame.h"
@@ -205,6 +206,24 @@ AuxTextureInfo GlRaycaster::auxLevelWithin(AuxKind kind, std::int64_t room) cons
   return a;
 }
 
+namespace {
+
+// A dense volume uploaded a slab of about 4 MB at a time, giving the viewer's UI its turn at GL
+// between slabs when it waits (gpu/draw_lock.h).
+void uploadInSlabs(GLuint texture, const std::array<std::int64_t, 3>& d, GLenum format, GLenum type, const void* data,
+                   std::size_t bytesPerVoxel) {
+  const std::size_t slice = static_cast<std::size_t>(d[0] * d[1]) * bytesPerVoxel;
+  const std::int64_t slab = std::max<std::int64_t>(1, static_cast<std::int64_t>((std::size_t(4) << 20) / std::max<std::size_t>(1, slice)));
+  for (std::int64_t z = 0; z < d[2]; z += slab) {
+    const std::int64_t n = std::min(slab, d[2] - z);
+    glTextureSubImage3D(texture, 0, 0, 0, GLint(z), GLsizei(d[0]), GLsizei(d[1]), GLsizei(n), format, type,
+                        static_cast<const std::uint8_t*>(data) + static_cast<std::size_t>(z) * slice);
+    drawLock().yieldIfWaiting();
+  }
+}
+
+}  // namespace
+
 void GlRaycaster::uploadLhPair(const AuxTextureInfo& want) {
   if (!lhVolume_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
   const double vmin = volume_.info().minValue, vmax = volume_.info().maxValue;
@@ -216,12 +235,10 @@ void GlRaycaster::uploadLhPair(const AuxTextureInfo& want) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   if (rg16) {
     const std::vector<std::uint16_t> q = quantizeLhPair(v, vmin, vmax);
-    glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]), GL_RG,
-                        GL_UNSIGNED_SHORT, q.data());
+    uploadInSlabs(lhTexture_, v.dims, GL_RG, GL_UNSIGNED_SHORT, q.data(), 2 * sizeof(std::uint16_t));
     aux_.maxError = lhQuantizationError(vmin, vmax);
   } else {
-    glTextureSubImage3D(lhTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]), GL_RG,
-                        GL_FLOAT, v.values.data());
+    uploadInSlabs(lhTexture_, v.dims, GL_RG, GL_FLOAT, v.values.data(), 2 * sizeof(float));
   }
   lhRanges_ = lhLeafRangesAtLevel(v, want.level, volume_.scan().dims);
   aux_.dims = v.dims;
@@ -234,8 +251,7 @@ void GlRaycaster::uploadSizeBins(const AuxTextureInfo& want) {
   const SizeBinVolume& v = coarse ? *coarse : *sizeBins_;
   sizeBinTexture_ = makeDense3D(GL_R8UI, v.dims, false);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage3D(sizeBinTexture_, 0, 0, 0, 0, GLsizei(v.dims[0]), GLsizei(v.dims[1]), GLsizei(v.dims[2]),
-                      GL_RED_INTEGER, GL_UNSIGNED_BYTE, v.bins.data());
+  uploadInSlabs(sizeBinTexture_, v.dims, GL_RED_INTEGER, GL_UNSIGNED_BYTE, v.bins.data(), 1);
   binRanges_ = sizeBinLeafRangesAtLevel(v, want.level, volume_.scan().dims);
   aux_.dims = v.dims;
 }

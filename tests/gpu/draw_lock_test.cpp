@@ -82,3 +82,32 @@ TEST(DrawLock, ExcludesWhileManyThreadsLockAndUnlock) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DrawLock, YieldLetsAWaitingThreadInAndIsANoOpOtherwise) {
+  gpu::DrawLock lock;
+  EXPECT_FALSE(lock.yieldIfWaiting());  // not held: nothing (the batch CLI renders without the lock)
+  lock.lock();
+  EXPECT_FALSE(lock.yieldIfWaiting());  // held, nobody waiting: keeps it
+  std::atomic<bool> uiDrew{false};
+  std::thread ui([&] {
+    std::lock_guard<gpu::DrawLock> frame(lock);
+    uiDrew = true;
+  });
+  waitUntilQueued(lock, 1);
+  EXPECT_FALSE(uiDrew.load());
+  EXPECT_FALSE(lock.yieldIfWaiting(std::chrono::hours(1)));  // not held that long yet: keeps it
+  EXPECT_FALSE(uiDrew.load());
+  EXPECT_TRUE(lock.yieldIfWaiting(std::chrono::microseconds(0)));  // between two bricks of an upload
+  EXPECT_TRUE(uiDrew.load());          // the UI had its turn before the upload went on
+  EXPECT_FALSE(lock.yieldIfWaiting());
+  ui.join();
+  bool otherYielded = true;
+  std::thread other([&] { otherYielded = lock.yieldIfWaiting(); });  // this thread holds it: not the other's to give
+  other.join();
+  EXPECT_FALSE(otherYielded);
+  lock.unlock();
+}
+
+}  // namespace
