@@ -20,4 +20,11 @@ RunResult runCtvdb(const std::string& args, const std::string& env) {
   return r;
 }
 
+std::string writeRampScan(const TempDir& dir, const std::string& name) {
+  const auto v = rampVolume(40, 30, 20);
+  const std::string path = dir.file(name);
+  writeBytes(path, v.data(), v.size() * 2);
+  return path;
+}
+
 }  // namespace ctvdb::test

@@ -20,13 +20,6 @@ namespace {
 
 const std::string kWalnut = std::string(CTVDB_SHARED_DATA) + "/walnut/walnut_128x96x114_uint16.raw";
 
-std::string makeScan(const TempDir& dir, const std::string& name = "part_40x30x20_uint16.raw") {
-  const auto v = rampVolume(40, 30, 20);
-  const std::string path = dir.file(name);
-  writeBytes(path, v.data(), v.size() * 2);
-  return path;
-}
-
 std::vector<std::vector<std::uint64_t>> readCsv(const std::string& path) {
   std::vector<std::vector<std::uint64_t>> rows;
   std::stringstream in(readText(path));
@@ -45,7 +38,7 @@ std::vector<std::vector<std::uint64_t>> readCsv(const std::string& path) {
 
 TEST(HistogramCommand, Writes256RowsOf256CountsSummingToTheVoxels) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   const RunResult r = runCtvdb("histogram " + scan + " --out " + tmp.file("h"));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto rows = readCsv(tmp.file("h_2d.csv"));
@@ -65,7 +58,7 @@ TEST(HistogramCommand, Writes256RowsOf256CountsSummingToTheVoxels) {
 
 TEST(HistogramCommand, CachesBesideTheScanAndReloadsIt) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   ASSERT_EQ(runCtvdb("histogram " + scan + " --out " + tmp.file("a")).exitCode, 0);
   EXPECT_TRUE(fileExists(scan + ".ctvdb-cache"));
   const RunResult second = runCtvdb("histogram " + scan + " --out " + tmp.file("b"));
@@ -76,7 +69,7 @@ TEST(HistogramCommand, CachesBesideTheScanAndReloadsIt) {
 
 TEST(HistogramCommand, CorruptOrStaleCacheIsRebuilt) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   ASSERT_EQ(runCtvdb("histogram " + scan + " --out " + tmp.file("a")).exitCode, 0);
   writeText(scan + ".ctvdb-cache", "garbage");
   const RunResult r = runCtvdb("histogram " + scan + " --out " + tmp.file("b"));
@@ -97,7 +90,7 @@ TEST(HistogramCommand, ReadOnlyFolderCachesInXdgCacheHome) {
   TempDir tmp;
   const std::string dir = tmp.file("ro");
   std::filesystem::create_directory(dir);
-  const std::string scan = makeScan(tmp, "ro/part_40x30x20_uint16.raw");
+  const std::string scan = writeRampScan(tmp, "ro/part_40x30x20_uint16.raw");
   ::chmod(dir.c_str(), 0555);
   const std::string cache = tmp.file("xdg");
   const RunResult r = runCtvdb("histogram " + scan + " --out " + tmp.file("h"), "XDG_CACHE_HOME=" + cache);
@@ -110,7 +103,7 @@ TEST(HistogramCommand, ReadOnlyFolderCachesInXdgCacheHome) {
 
 TEST(HistogramCommand, NoCacheWritesNoCache) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   const RunResult r = runCtvdb("histogram " + scan + " --no-cache --out " + tmp.file("h"), "XDG_CACHE_HOME=" + tmp.file("xdg"));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_FALSE(fileExists(scan + ".ctvdb-cache"));

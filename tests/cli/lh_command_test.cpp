@@ -28,18 +28,11 @@ std::vector<std::vector<std::uint64_t>> readCsv(const std::string& path) {
   return rows;
 }
 
-std::string makeScan(const TempDir& dir) {
-  const auto v = rampVolume(40, 30, 20);
-  const std::string path = dir.file("part_40x30x20_uint16.raw");
-  writeBytes(path, v.data(), v.size() * 2);
-  return path;
-}
-
 }  // namespace
 
 TEST(LhCommand, WritesVdbCsvAndPng) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   const RunResult r = runCtvdb("lh " + scan + " --out " + tmp.file("lh") + " --no-cache");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("threshold"), std::string::npos) << r.err;
@@ -61,7 +54,7 @@ TEST(LhCommand, WritesVdbCsvAndPng) {
 // Byte-identical LH outputs (.vdb, histogram CSV and PNG) for 1, 2 and 16 threads.
 TEST(LhCommand, SameOutputForOneTwoAndSixteenThreadsAndOptionsApply) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   const std::string opts = " --threshold 5 --step 0.25 --max-steps 8 --no-cache";
   ASSERT_EQ(runCtvdb("--threads 1 lh " + scan + " --out " + tmp.file("a") + opts).exitCode, 0);
   for (int threads : {2, 16}) {
@@ -77,7 +70,7 @@ TEST(LhCommand, SameOutputForOneTwoAndSixteenThreadsAndOptionsApply) {
 
 TEST(LhCommand, RejectsBadOptions) {
   TempDir tmp;
-  const std::string scan = makeScan(tmp);
+  const std::string scan = writeRampScan(tmp);
   expectBadInput(runCtvdb("lh " + scan + " --out " + tmp.file("x") + " --step 0"), "--step: ");
   expectBadInput(runCtvdb("lh " + scan + " --out " + tmp.file("x") + " --max-steps 0"), "--max-steps: ");
   EXPECT_FALSE(fileExists(tmp.file("x.vdb")));

@@ -17,13 +17,6 @@ using namespace ctvdb::test;
 
 namespace {
 
-std::string makeScan(const TempDir& dir) {
-  const auto v = rampVolume(40, 30, 20);
-  const std::string path = dir.file("part_40x30x20_uint16.raw");
-  writeBytes(path, v.data(), v.size() * 2);
-  return path;
-}
-
 // A 16^3 uint8 scan whose voxels are all non-zero (so a --float .vdb of it has every voxel active).
 std::string makeDenseScan(const TempDir& dir, const std::string& name, int add) {
   std::vector<unsigned char> v(16 * 16 * 16);
@@ -61,7 +54,7 @@ TEST(Promises, RenderChecksItsOptionsBeforeReadingTheScan) {
 
 TEST(Promises, AnOptionThatCannotApplyIsAnError) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   const std::string out = " --out " + dir.file("x.png");
   writeText(dir.file("a.tf1d"), "ctvdb-tf1d 1\nspace normalized\npoint 0 1 1 1 0\npoint 1 1 1 1 1\n");
   writeText(dir.file("a.tf2d"), "transfer function definition.2D :\nnode: type: 2 0 color: 255 255 255 255\n"
@@ -83,7 +76,7 @@ TEST(Promises, AnOptionThatCannotApplyIsAnError) {
 
 TEST(Promises, AnEmptyRenderWarnsWhyAndExitsZero) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   writeText(dir.file("clear.tf1d"), "ctvdb-tf1d 1\nspace normalized\npoint 0 1 1 1 0\npoint 1 1 1 1 0\n");
   const std::string common = "render " + scan + " --reference --size 24 24 --out " + dir.file("e.png");
   RunResult r = runCtvdb(common + " --clip 100 100 100 120 120 120");
@@ -104,7 +97,7 @@ TEST(Promises, ThePhantomAndTheBenchmarksFollowThreads) {
   RunResult r = runCtvdb("--threads 1 phantom " + dir.file("p.mhd") + " --dims 24 24 24");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("; 1 threads)"), std::string::npos) << r.err;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   for (const char* bench : {"ingest", "histogram"}) {
     r = runCtvdb("--threads 1 bench " + std::string(bench) + " " + scan + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -114,7 +107,7 @@ TEST(Promises, ThePhantomAndTheBenchmarksFollowThreads) {
 
 TEST(Promises, InfoCountsTheLeavesOfADelayLoadedVdbAsLoaded) {
   TempDir dir;
-  const std::string scan = makeScan(dir), vdb = dir.file("s.vdb");
+  const std::string scan = writeRampScan(dir), vdb = dir.file("s.vdb");
   ASSERT_EQ(runCtvdb("convert --no-cache " + scan + " " + vdb).exitCode, 0);
   const RunResult a = runCtvdb("info --json --no-cache " + scan), b = runCtvdb("info --json --no-cache " + vdb);
   ASSERT_EQ(a.exitCode, 0) << a.err;

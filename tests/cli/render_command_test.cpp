@@ -16,13 +16,6 @@ using namespace ctvdb::test;
 
 namespace {
 
-std::string makeScan(const TempDir& dir) {
-  const auto v = rampVolume(40, 30, 20);
-  const std::string path = dir.file("part_40x30x20_uint16.raw");
-  writeBytes(path, v.data(), v.size() * 2);
-  return path;
-}
-
 double psnrRgb(const ctvdb::io::RgbImage& a, const ctvdb::io::RgbImage& b) {
   double se = 0;
   for (std::size_t i = 0; i < a.rgb.size(); ++i) se += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
@@ -32,7 +25,7 @@ double psnrRgb(const ctvdb::io::RgbImage& a, const ctvdb::io::RgbImage& b) {
 
 TEST(RenderCommand, GlMatchesTheReference) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   for (const char* mode : {"iso", "dvr-shaded"}) {
     const std::string common = scan + " --mode " + mode + " --size 48 40 --camera 30 20 1.8";
     const RunResult ref = runCtvdb("render " + common + " --reference --out " + dir.file("ref.png"));
@@ -50,7 +43,7 @@ TEST(RenderCommand, GlMatchesTheReference) {
 
 TEST(RenderCommand, DumpsTheComposedShader) {
   TempDir dir;
-  const RunResult r = runCtvdb("render " + makeScan(dir) + " --mode dvr --dump-shader");
+  const RunResult r = runCtvdb("render " + writeRampScan(dir) + " --mode dvr --dump-shader");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.out.rfind("#version 450 core", 0), 0u);
   EXPECT_NE(r.out.find("unit: classify_1d.glsl"), std::string::npos);
@@ -60,7 +53,7 @@ TEST(RenderCommand, DumpsTheComposedShader) {
 
 TEST(RenderCommand, RefusesUnknownModesAndMissingOutput) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   expectBadInput(runCtvdb("render " + scan + " --mode mip --out " + dir.file("x.png")), "--mode: ");
   expectBadInput(runCtvdb("render " + scan + " --mode dvr"), "--out is required");
   expectBadInput(runCtvdb("render " + scan + " --mode dvr --shaded --out " + dir.file("x.png")), "--shaded: only with");
@@ -75,7 +68,7 @@ int maxDiffRgb(const ctvdb::io::RgbImage& a, const ctvdb::io::RgbImage& b) {
 // gm2d: the 2D TF of --tf2d, reference and GL alike, shaded with --shaded.
 TEST(RenderCommand, Gm2dGlMatchesTheReference) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   ctvdb::io::TransferFunction2D tf;
   tf.widgets = {ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Gauss, 60, 0, 196, 256, {0.9, 0.6, 0.3, 0.2}),
                 ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Solid, 150, 0, 106, 200, {0.3, 0.6, 0.9, 0.05})};
@@ -102,7 +95,7 @@ TEST(RenderCommand, Gm2dGlMatchesTheReference) {
 // A .tf1d given to --tf2d is converted exactly: gm2d draws what dvr draws with it (--tf).
 TEST(RenderCommand, Gm2dOfATf1dMatchesDvr) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   ctvdb::io::writeTransferFunction1D(dir.file("a.tf1d"), ctvdb::io::transferFunctionPreset("part-translucent"));
   const std::string common = scan + " --size 48 40 --camera 30 20 1.8 --reference";
   for (auto [dvr, gm2d] : {std::pair{"dvr", "gm2d"}, std::pair{"dvr-shaded", "gm2d --shaded"}}) {
@@ -116,7 +109,7 @@ TEST(RenderCommand, Gm2dOfATf1dMatchesDvr) {
 
 TEST(RenderCommand, Gm2dBrokenTf2dNamesFileAndLine) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   writeText(dir.file("bad.tf2d"), "transfer function definition.2D :\nnode: type: 2 7 color: 1 2 3 4\n");
   for (const char* engine : {" --reference", ""}) {
     const RunResult r =
@@ -131,13 +124,13 @@ TEST(RenderCommand, Gm2dBrokenTf2dNamesFileAndLine) {
 
 TEST(RenderCommand, DumpsTheGm2dShader) {
   TempDir dir;
-  const RunResult r = runCtvdb("render " + makeScan(dir) + " --mode gm2d --dump-shader");
+  const RunResult r = runCtvdb("render " + writeRampScan(dir) + " --mode gm2d --dump-shader");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("unit: classify_2d_gm.glsl"), std::string::npos);
   EXPECT_NE(r.out.find("unit: gradient.glsl"), std::string::npos);
   EXPECT_EQ(r.out.find("unit: shade_phong.glsl"), std::string::npos);
   EXPECT_EQ(r.out.find("unit: classify_1d.glsl"), std::string::npos);
-  const RunResult s = runCtvdb("render " + makeScan(dir) + " --mode gm2d --shaded --dump-shader");
+  const RunResult s = runCtvdb("render " + writeRampScan(dir) + " --mode gm2d --shaded --dump-shader");
   ASSERT_EQ(s.exitCode, 0) << s.err;
   EXPECT_NE(s.out.find("unit: shade_phong.glsl"), std::string::npos);
 }
@@ -146,7 +139,7 @@ TEST(RenderCommand, DumpsTheGm2dShader) {
 // of --tf2d (required), reference and GL alike; fs takes the 1D TF of --preset for the rest.
 TEST(RenderCommand, LhAndFsGlMatchTheReference) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   ctvdb::io::TransferFunction2D tf;
   tf.widgets = {ctvdb::io::Widget::make(ctvdb::io::WidgetKind::Gauss, 0, 0, 256, 256, {0.9, 0.6, 0.3, 0.3})};
   ctvdb::io::writeTransferFunction2D(dir.file("a.tf2d"), tf);
@@ -184,7 +177,7 @@ TEST(RenderCommand, LhAndFsGlMatchTheReference) {
 // same knobs, the budget line names the levels shown, and bad combinations are refused.
 TEST(RenderCommand, GradientPreintegrationAndAtlasBudget) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   const std::string common = scan + " --size 48 40 --camera 30 20 1.8";
   for (const std::string knobs : {"--mode dvr-shaded --gradient sobel", "--mode dvr --preintegrated --step 2"}) {
     const RunResult ref = runCtvdb("render " + common + " " + knobs + " --reference --out " + dir.file("ref.png"));
@@ -211,7 +204,7 @@ TEST(RenderCommand, GradientPreintegrationAndAtlasBudget) {
 // with jitter and a clip box) and the CPU reference.
 TEST(RenderCommand, IdenticalForOneTwoAndSixteenThreads) {
   TempDir dir;
-  const std::string scan = makeScan(dir);
+  const std::string scan = writeRampScan(dir);
   const std::string tf2d = dir.file("t.tf2d");
   writeText(tf2d, "transfer function definition.2D :\nnode: type: 2 1 color: 255 128 0 200\n    position: 40 0 150 256\n"
                   "node: type: 2 0 color: 0 128 255 60\n    position: 0 100 256 156\nend TFD\n");
