@@ -156,6 +156,7 @@ nlohmann::json poreSignificanceJson(const PoreSearch& search) {
           {"noise_clusters_bright", search.null.brightSignificance.size()},
           {"noise_clusters_surface", search.null.speckSignificance.size()},
           {"noise_structures_left_out", search.null.structures},
+          {"noise_cluster_significances", search.falseAlarms.nullSignificance()},
           {"candidates", search.candidates},
           {"min_significance", search.minSignificance},
           {"min_significance_derived", search.minSignificanceDerived},
