@@ -15,6 +15,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(CTVDB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The suites' own code (fixtures, assertions, scenes) needs no -O3: most of its compile time is
+# spent optimising GoogleTest's macros. The libraries under test keep the build type's level.
+option(CTVDB_TESTS_O1 "Compile the test suites' own sources at -O1 (Release and RelWithDebInfo)" ON)
 # Warnings are errors: .ci/run sets CTVDB_WERROR=1 in the environment (the default of this option).
 option(CTVDB_WERROR "Treat the project's warnings (-Wall -Wextra -Wshadow) as errors" $ENV{CTVDB_WERROR})
 # Sanitizers apply to everything built (each in its own build folder, e.g. build-asan, build-tsan).
@@ -249,6 +252,9 @@ if(CTVDB_BUILD_TESTS)
   foreach(exe ctvdb_io_tests ctvdb_sparse_tests ctvdb_gpu_tests ctvdb_stability_tests ctvdb_ui_tests ctvdb_cli_tests)
     if(TARGET ${exe})
       target_link_libraries(${exe} PRIVATE ctvdb_warnings)
+      if(CTVDB_TESTS_O1)
+        target_compile_options(${exe} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+      endif()
     endif()
   endforeach()
 endif()
