@@ -4,6 +4,7 @@
 #include <openvdb/io/File.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <unordered_map>
 #include <sys/stat.h>
@@ -146,6 +147,18 @@ nlohmann::json porosityJson(const RegionPorosity& r) {
           {"largest_equivalent_diameter", r.largestDiameter}, {"largest_pore_id", r.largestId}};
 }
 
+namespace {
+
+// The null's most significant clusters, descending: the tail the false-alarm estimate is read
+// from (a large noisy scan holds millions of noise clusters; the JSON keeps its top).
+constexpr std::size_t kNullListed = 1000;
+std::vector<double> mostSignificantNull(const FalseAlarmModel& model) {
+  const std::vector<double>& all = model.nullSignificance();
+  return {all.begin(), all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), kNullListed))};
+}
+
+}  // namespace
+
 nlohmann::json poreSignificanceJson(const PoreSearch& search) {
   const PoreSettings& settings = search.settings;
   const NoiseModel& n = settings.pores.noise;
@@ -156,7 +169,7 @@ nlohmann::json poreSignificanceJson(const PoreSearch& search) {
           {"noise_clusters_bright", search.null.brightSignificance.size()},
           {"noise_clusters_surface", search.null.speckSignificance.size()},
           {"noise_structures_left_out", search.null.structures},
-          {"noise_cluster_significances", search.falseAlarms.nullSignificance()},
+          {"noise_cluster_significances", mostSignificantNull(search.falseAlarms)},
           {"candidates", search.candidates},
           {"min_significance", search.minSignificance},
           {"min_significance_derived", search.minSignificanceDerived},

@@ -8,9 +8,9 @@
 //   voxels        the pore's voxels: below its local threshold, within one voxel of its region
 //   volume        partial-volume estimate: sum over the pore and a 1-voxel shell around it of
 //                 (M - v) / (M - A), with M the local material level (the quadratic background
-//                 fitted to the ring 3-4 voxels out) and A the gas level (the pore's interior 2+ voxels from its edge; for
-//                 pores too small to have one, the median interior of the scan's other pores, else
-//                 the air peak); unbiased under blur and noise
+//                 fitted to the ring 3-4 voxels out) and A the gas level (the pore's interior 2+
+//                 voxels from its edge; for pores too small to have one, the median interior of
+//                 the scan's other pores, else the air peak); unbiased under blur and noise
 //   equivalent diameter  (6 V / pi)^(1/3) of that volume
 //   centroid      mean of the pore voxels' indices (voxel centres at integers), and in world units
 //   significance  the partial-volume deficit over its noise, in sigma (sparse/pore_candidate.h)

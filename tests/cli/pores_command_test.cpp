@@ -240,11 +240,12 @@ TEST(PoresCommand, RegionsDistributionAndSignificanceInTheJson) {
   for (const char* key : {"noise_sigma", "correlation_volume", "min_significance", "expected_false_pores", "candidates"})
     EXPECT_TRUE(j["significance"].contains(key)) << key;
   EXPECT_LE(j["significance"]["expected_false_pores"].get<double>(), 0.5 + 1e-9);
-  // The empirical null itself: one significance per noise cluster (bright and surface), descending.
+  // The empirical null itself: one significance per noise cluster (bright and surface, the 1000
+  // most significant), descending.
   const auto& null = j["significance"]["noise_cluster_significances"];
   ASSERT_TRUE(null.is_array());
-  EXPECT_EQ(null.size(), j["significance"]["noise_clusters_bright"].get<std::size_t>() +
-                             j["significance"]["noise_clusters_surface"].get<std::size_t>());
+  EXPECT_EQ(null.size(), std::min<std::size_t>(1000, j["significance"]["noise_clusters_bright"].get<std::size_t>() +
+                                                         j["significance"]["noise_clusters_surface"].get<std::size_t>()));
   for (std::size_t k = 1; k < null.size(); ++k) EXPECT_GE(null[k - 1].get<double>(), null[k].get<double>());
   for (const auto& p : j["pores"]) {
     EXPECT_GE(p["significance"].get<double>(), j["significance"]["min_significance"].get<double>());
