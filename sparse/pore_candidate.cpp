@@ -274,12 +274,13 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
 
   const std::vector<std::uint8_t> distPore = chebyshevDistance(w, m.voxels, kShell);
   m.exposedFaces = exposedFaces(w, distPore);
-  RunningMean deficit, shell;
+  RunningMean deficit, shell, core;
   for (std::size_t i = 0; i < w.values.size(); ++i) {
     if (distPore[i] <= kShell && w.role[i] == VoxelRole::Boundary) m.nearBoundary = true;
     const bool counted = w.role[i] == VoxelRole::Own || w.role[i] == VoxelRole::Material;
     if (distPore[i] > kDeficitShell || !counted) continue;
     deficit.add(background[i] - w.values[i]);
+    if (distPore[i] == 0) core.add(background[i] - w.values[i]);
     shell.add(background[i]);
   }
   m.deficit = deficit.sum();
@@ -290,8 +291,10 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
   m.localSigma = std::max(levels.sigma, fit.sigma);
   m.correlationVolume = std::max({1.0, levels.correlationVolume, fit.correlationVolume});
   const double sigma = std::max(m.localSigma, std::numeric_limits<double>::min());
-  const double noise = sigma * std::sqrt(static_cast<double>(m.summedVoxels) * m.correlationVolume);
-  m.significance = m.deficit / noise;
+  auto zOf = [&](const RunningMean& summed) {
+    return summed.sum() / (sigma * std::sqrt(static_cast<double>(summed.count()) * m.correlationVolume));
+  };
+  m.significance = m.nearBoundary ? std::max(zOf(core), zOf(deficit)) : zOf(core);
   m.cnr = (m.materialLevel - m.densityMean) / sigma;
   m.depth = deepest / sigma;
   if (m.significance >= levels.gasFractionFrom) {

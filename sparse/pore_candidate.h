@@ -13,9 +13,14 @@
 //   - the partial-volume deficit D = sum (B - v) over those voxels and a 1-voxel shell (not the
 //     outside air, not other objects), where the blurred pore's 0.5 surface lies, so the volume
 //     is D / (B - G);
-//   - significance z = D / (sigma sqrt(|W| V_c)): the deficit over its noise, |W| the voxels summed,
-//     V_c the noise's correlation volume (sparse/noise_model.h), i.e. the mean depth below B over
-//     sigma, times the square root of the number of independent samples; sigma is the local noise:
+//   - significance z = D_P / (sigma sqrt(|P| V_c)): the deficit over the pore's own voxels P (those
+//     below the local threshold) over its noise, V_c the noise's correlation volume
+//     (sparse/noise_model.h), i.e. the mean depth below B over sigma, times the square root of the
+//     number of independent samples. The shell adds more noise than signal to a small pore, and
+//     its deficit was where a dark band beside an insert made a noise dip look significant. Near
+//     the boundary (a boundary voxel within two voxels) the larger of that and the same over the
+//     pore and its shell, D / (sigma sqrt(|W| V_c)): there the background follows the edge and
+//     takes a share of a sub-surface pore's own deficit. sigma is the local noise:
 //     the noise model's at the candidate, or the ring's robust spread about B where that is
 //     larger (streaks and beam hardening next to a denser material), and V_c likewise the
 //     scan's or the ring's (its residuals' correlation at lags 1 and 2), whichever is larger.

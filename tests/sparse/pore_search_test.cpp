@@ -211,25 +211,39 @@ TEST(PoreSearch, PoreJoinedToTheOutsideAirByBlurIsFound) {
 }
 
 // Pure correlated noise in a block with no pore at all: every candidate is false. The empirical
-// null predicts how many candidates pass a cut, within a factor 2, and the derived cut leaves
-// almost none.
+// null predicts how many candidates pass a cut, within a factor 2 over four noise realisations,
+// and the derived cut leaves almost none.
 TEST(PoreSearch, EmpiricalNullPredictsFalsePores) {
-  Scene s;
-  s.n = {96, 96, 64};
-  s.lo = {5.5, 5.5, 5.5};
-  s.hi = {90.5, 90.5, 58.5};
-  s.noise = 3300;  // (material - threshold) / sigma = 3
-  s.noiseTaps = 2;
-  const Found all = search(render(s), -1e9);
-  const auto& model = all.search.falseAlarms;
-  ASSERT_GE(model.nullSignificance().size(), 50u) << all.search.describe();
-  for (double expected : {40.0, 20.0, 10.0}) {
-    const double cut = model.cutFor(expected);
-    int counted = 0;
-    for (const auto& p : all.search.pores) counted += p.significance >= cut;
-    EXPECT_GE(counted, expected / 2) << "cut " << cut << ": " << all.search.describe();
-    EXPECT_LE(counted, expected * 2) << "cut " << cut << ": " << all.search.describe();
+  auto scene = [](std::uint32_t seed) {
+    Scene s;
+    s.n = {96, 96, 64};
+    s.lo = {5.5, 5.5, 5.5};
+    s.hi = {90.5, 90.5, 58.5};
+    s.noise = 3300;  // (material - threshold) / sigma = 3
+    s.noiseTaps = 2;
+    s.seed = seed;
+    return s;
+  };
+  // Four noise realisations, the false pores and the null's predictions summed over them: one
+  // realisation's count at a prediction of 10 scatters by a third (Poisson), four by a sixth.
+  constexpr std::uint32_t kSeeds = 4;
+  const std::array<double, 3> levels = {40.0, 20.0, 10.0};
+  std::array<double, 3> predicted{}, counted{};
+  for (std::uint32_t seed = 1; seed <= kSeeds; ++seed) {
+    const Found all = search(render(scene(seed)), -1e9);
+    const auto& model = all.search.falseAlarms;
+    ASSERT_GE(model.nullSignificance().size(), 50u) << all.search.describe();
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const double cut = model.cutFor(levels[k]);
+      predicted[k] += model.expectedAbove(cut);
+      for (const auto& p : all.search.pores) counted[k] += p.significance >= cut;
+    }
   }
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    EXPECT_GE(counted[k], predicted[k] / 2) << "a prediction of " << levels[k] << " a scan";
+    EXPECT_LE(counted[k], predicted[k] * 2) << "a prediction of " << levels[k] << " a scan";
+  }
+  const Scene s = scene(1);
   const Found derived = search(render(s));
   EXPECT_LE(derived.search.expectedFalsePores, 0.5 + 1e-9);
   EXPECT_LE(derived.search.pores.size(), 2u) << derived.search.describe();
