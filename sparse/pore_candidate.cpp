@@ -284,7 +284,6 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
     shell.add(background[i]);
   }
   m.deficit = deficit.sum();
-  m.summedVoxels = deficit.count();
   m.shellLevel = shell.mean();
   // The local noise: the scan's (its tile's) or, where the ring around the candidate is noisier
   // (streaks next to a denser material), the ring's spread about the fitted background.

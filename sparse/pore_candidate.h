@@ -75,7 +75,6 @@ struct CandidateMeasure {
   double gasLevel = 0, threshold = 0;  // threshold: the mean local threshold over the pore
   bool hasInterior = false;  // gasLevel is the seed's own interior
   double deficit = 0;        // sum of (B - v) over the pore and one voxel around it
-  std::int64_t summedVoxels = 0;
   double significance = 0, cnr = 0;
   double depth = 0;  // the deepest voxel below the background, in sigma
   double localSigma = 0;  // the noise it was judged against
