@@ -8,9 +8,9 @@
 // A band's height comes from the costliest pixels seen so far (the rows outside the part cost
 // next to nothing, the rows through it most): rows = bandMs / (msPerPixel * width), msPerPixel the
 // largest of the prior and every finished band's, so a band never grows past the budget because
-// the rows before it were cheap. The first band gets an eighth of the budget (BandCost::probe): the prior may be
-// another view's, step's or mode's (a full-step frame after coarse ones overshot to 70-80 ms,
-// which the viewer's UI waits for; gpu/draw_lock.h).
+// the rows before it were cheap. The first band gets an eighth of the budget (BandCost::probe):
+// the prior may be another view's, step's or mode's (a full-step frame after coarse ones
+// overshot to 70-80 ms, which the viewer's UI waits for; gpu/draw_lock.h).
 #pragma once
 #include <functional>
 #include <optional>

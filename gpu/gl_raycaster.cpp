@@ -213,7 +213,8 @@ namespace {
 void uploadInSlabs(GLuint texture, const std::array<std::int64_t, 3>& d, GLenum format, GLenum type, const void* data,
                    std::size_t bytesPerVoxel) {
   const std::size_t slice = static_cast<std::size_t>(d[0] * d[1]) * bytesPerVoxel;
-  const std::int64_t slab = std::max<std::int64_t>(1, static_cast<std::int64_t>((std::size_t(4) << 20) / std::max<std::size_t>(1, slice)));
+  const std::size_t slabBytes = std::size_t(4) << 20;
+  const std::int64_t slab = std::max<std::int64_t>(1, static_cast<std::int64_t>(slabBytes / std::max<std::size_t>(1, slice)));
   for (std::int64_t z = 0; z < d[2]; z += slab) {
     const std::int64_t n = std::min(slab, d[2] - z);
     glTextureSubImage3D(texture, 0, 0, 0, GLint(z), GLsizei(d[0]), GLsizei(d[1]), GLsizei(n), format, type,

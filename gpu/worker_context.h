@@ -20,7 +20,6 @@ class WorkerGlContext : public GlContext {
   void makeCurrent() override;  // on the worker thread
   void release();               // on the worker thread: no context current there any more
 
-
  private:
   ::GLFWwindow* window_ = nullptr;
 };

@@ -207,8 +207,8 @@ void bindScan(py::module_& m) {
       .def("materials", &materials, py::arg("progress") = py::none());
   m.def("open_scan", &openScan, py::arg("path"), py::arg("dims"), py::arg("type"), py::arg("spacing"),
         py::arg("endian"), py::arg("endian_overrides"), py::arg("origin"), py::arg("crop"), py::arg("crop_world"),
-        py::arg("downsample"), py::arg("series"), py::arg("header_bytes"), py::arg("air"), py::arg("no_cache"), py::arg("no_lod"),
-        py::arg("quantize"), py::arg("nonfinite"), py::arg("memory_budget_mb"), py::arg("progress"));
+        py::arg("downsample"), py::arg("series"), py::arg("header_bytes"), py::arg("air"), py::arg("no_cache"),
+        py::arg("no_lod"), py::arg("quantize"), py::arg("nonfinite"), py::arg("memory_budget_mb"), py::arg("progress"));
 }
 
 }  // namespace ctvdb::python

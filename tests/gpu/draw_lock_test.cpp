@@ -81,10 +81,6 @@ TEST(DrawLock, ExcludesWhileManyThreadsLockAndUnlock) {
   EXPECT_EQ(count, 8000);
 }
 
-}  // namespace
-
-namespace {
-
 TEST(DrawLock, YieldLetsAWaitingThreadInAndIsANoOpOtherwise) {
   gpu::DrawLock lock;
   EXPECT_FALSE(lock.yieldIfWaiting());  // not held: nothing (the batch CLI renders without the lock)
