@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "gpu/draw_lock.h"
+#include "gpu/leaf_distance.h"
 #include "gpu/leaf_size.h"
 #include "render/frame_geometry.h"
 #include "sparse/block_table.h"
@@ -317,8 +318,10 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std
   uploadBricks(missing);
   stats_.uploadedBricks = static_cast<std::int64_t>(missing.size());
   writePageTable();
+  // Per leaf 0 where active, else its distance to the nearest active leaf (gpu/leaf_distance.h).
+  const std::vector<std::uint8_t> distance = chessboardLeafDistance(activeLeaves, leaves_);
   glTextureSubImage3D(occupancy_, 0, 0, 0, 0, leaves_[0], leaves_[1], leaves_[2], GL_RED_INTEGER, GL_UNSIGNED_BYTE,
-                      activeLeaves.data());
+                      distance.data());
   stats_.activeVoxelBytes = stats_.activeLeaves * kLeafVoxelCount * texelFormat(volume_.info().storage).bytes;
 }
 
