@@ -250,29 +250,38 @@ void lhTable(AccuracyRun& run) {
                     std::string("Error non-increasing in max steps for each step (2% slack): ") + (monotone ? "yes" : "NO")});
 }
 
-// Gradient operator: dvr-shaded at the default step, both operators, against the central-
+// Gradient operator: dvr-shaded at the default step, each operator, against the central-
 // difference reference at the fine step (the step rows' reference) and against a Sobel one.
+// Precomputed central differences are a GL path only (the CPU's are central's).
 void gradientTable(AccuracyRun& run) {
   render::RenderParams rp = run.params(render::RenderMode::DvrShaded, kReferenceStep);
   rp.gradient = render::GradientOperator::Sobel;
   const gpu::Image sobelReference = run.cpu(rp);
   const std::string vsCentral = "PSNR (dB, RGB) vs CPU central step 0.0625", vsSobel = "PSNR (dB, RGB) vs CPU sobel step 0.0625";
   std::vector<AccuracyRow> rows;
-  for (render::GradientOperator op : {render::GradientOperator::Central, render::GradientOperator::Sobel}) {
+  for (render::GradientOperator op : {render::GradientOperator::Central, render::GradientOperator::Precomputed,
+                                      render::GradientOperator::Sobel}) {
     render::RenderParams p = run.params(render::RenderMode::DvrShaded, kDefaultStep);
     p.gradient = op;
     const std::string name = std::string(render::toString(op)) + (op == render::GradientOperator::Central ? " (default)" : "");
     gpu::Image img;
-    double ms = run.timeCpu(p, img);
-    rows.push_back({"gradient", name + ", CPU", ms, vsCentral, gpu::psnr(img, run.shadedReference)});
-    rows.push_back({"gradient", name + ", CPU", ms, vsSobel, gpu::psnr(img, sobelReference)});
+    double ms = 0.0;
+    if (op != render::GradientOperator::Precomputed) {
+      ms = run.timeCpu(p, img);
+      rows.push_back({"gradient", name + ", CPU", ms, vsCentral, gpu::psnr(img, run.shadedReference)});
+      rows.push_back({"gradient", name + ", CPU", ms, vsSobel, gpu::psnr(img, sobelReference)});
+    }
     if (!run.gl) continue;
     ms = run.timeGl(p, img);
     rows.push_back({"gradient", name + ", GL", ms, vsCentral, gpu::psnr(img, run.shadedReference)});
     rows.push_back({"gradient", name + ", GL", ms, vsSobel, gpu::psnr(img, sobelReference)});
   }
-  run.report.table("gradient", "Gradient operator (central differences vs 3x3x3 Sobel), dvr-shaded, step 1", rows,
-                   {"Sobel reads 26 trilinear samples a gradient instead of 6 and smooths the normals; there is no "
+  run.report.table("gradient",
+                   "Gradient operator (central differences, the same precomputed per voxel, 3x3x3 Sobel), dvr-shaded, step 1",
+                   rows,
+                   {"Precomputed reads one trilinear sample of a second atlas (RGBA16F, 8 bytes a voxel more GPU memory) "
+                    "instead of 6: the same central differences up to half-float rounding. "
+                    "Sobel reads 26 trilinear samples a gradient instead of 6 and smooths the normals; there is no "
                     "ground-truth normal for a scan, so each operator is measured against both fine-step references. "
                     "Central differences stay the default: cheaper, and Sobel's smoothing is a change of look, not a "
                     "smaller error against the central reference.",

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "render/render_params.h"
 #include "render/render_request.h"
 #include "sparse/scan_request.h"
 
@@ -64,6 +65,7 @@ struct RenderBenchArgs {
   int warmup = 2;
   bool json = false;
   bool noVtk = false;
+  render::GradientOperator gradient = render::GradientOperator::Central;  // of the modes that use one
   // Also the 2D TF modes: gm2d and gm2d-shaded, lh and lh-shaded (the LH values computed first),
   // fs and fs-shaded (the feature size computed first), each with a 2D TF of its own.
   bool allModes = false;

@@ -190,6 +190,7 @@ void benchRender(const RenderBenchArgs& a) {
   const sparse::ScanAnalysis analysis = sparse::analyzeScan(v, sparse::scanCache(a.scan));
   const io::TransferFunction1D tf = render::renderTransferFunction(a.frame);
   render::RenderParams base = render::renderParams(a.frame, analysis);
+  base.gradient = a.gradient;
   const FrameTiming timing{a.frames, a.warmup};
   gpu::EglContext context;
   gpu::GlRaycaster gl(v, analysis.stats);
@@ -198,6 +199,7 @@ void benchRender(const RenderBenchArgs& a) {
   j["scan"] = a.scan.path;
   j["gl"] = context.description();
   j["threads"] = threadsInForce();
+  j["gradient"] = render::toString(a.gradient);
   j["size"] = {base.width, base.height};
   j["step_voxels"] = base.stepVoxels;
   j["frames"] = a.frames;

@@ -80,6 +80,49 @@ void fillBricks(const sparse::BlockTable<TreeT>& table, const std::vector<std::i
   });
 }
 
+// The precomputed gradients of `count` filled bricks (stride^3 texels each): RGBA per texel, the
+// differences of the GL-normalized values either side along x, y and z times `perScanVoxel`
+// (1 / 2^level), clamped to the slot at its outer texels (which no sample's footprint reaches).
+template <typename ValueT>
+void brickGradients(const ValueT* bricks, std::size_t count, int stride, double normalize, double perScanVoxel,
+                    std::vector<float>& out) {
+  const std::size_t perBrick = std::size_t(stride) * stride * stride;
+  out.resize(count * perBrick * 4);
+  const float k = static_cast<float>(perScanVoxel / normalize);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count * stride), [&](const auto& r) {
+    for (std::size_t job = r.begin(); job != r.end(); ++job) {
+      const std::size_t n = job / stride;
+      const int z = static_cast<int>(job % stride);
+      const ValueT* v = bricks + n * perBrick;
+      float* g = out.data() + (n * perBrick + std::size_t(z) * stride * stride) * 4;
+      auto at = [&](int x, int y, int zz) { return static_cast<float>(v[(std::size_t(zz) * stride + y) * stride + x]); };
+      const int zm = std::max(z - 1, 0), zp = std::min(z + 1, stride - 1);
+      for (int y = 0; y < stride; ++y) {
+        const int ym = std::max(y - 1, 0), yp = std::min(y + 1, stride - 1);
+        for (int x = 0; x < stride; ++x, g += 4) {
+          const int xm = std::max(x - 1, 0), xp = std::min(x + 1, stride - 1);
+          g[0] = (at(xp, y, z) - at(xm, y, z)) * k;
+          g[1] = (at(x, yp, z) - at(x, ym, z)) * k;
+          g[2] = (at(x, y, zp) - at(x, y, zm)) * k;
+          g[3] = 0.0f;
+        }
+      }
+    }
+  });
+}
+
+// The GL normalization of stored values: R8 and R16 read as value / max, R32F as the value.
+double glNormalization(sparse::StorageType s) {
+  switch (s) {
+    case sparse::StorageType::UInt8: return 255.0;
+    case sparse::StorageType::UInt16: return 65535.0;
+    case sparse::StorageType::Float: return 1.0;
+  }
+  return 1.0;
+}
+
+constexpr int kGradientTexelBytes = 8;  // RGBA16F
+
 }  // namespace
 
 int BrickAtlasStats::finestLevel() const {
@@ -124,8 +167,23 @@ BrickAtlas::BrickAtlas(const sparse::Volume& volume, int brickVoxels) : volume_(
 }
 
 BrickAtlas::~BrickAtlas() {
-  const GLuint textures[3] = {atlas_, pageTable_, occupancy_};
-  glDeleteTextures(3, textures);
+  const GLuint textures[4] = {atlas_, pageTable_, occupancy_, gradientAtlas_};
+  glDeleteTextures(4, textures);
+}
+
+void BrickAtlas::dropTextures() {
+  const GLuint textures[2] = {atlas_, gradientAtlas_};
+  glDeleteTextures(2, textures);
+  atlas_ = gradientAtlas_ = 0;
+}
+
+bool BrickAtlas::setGradients(bool on) {
+  if (on == gradients_) return false;
+  gradients_ = on;
+  const std::int64_t texels = std::int64_t(slotStride()) * slotStride() * slotStride();
+  stats_.slotBytes = texels * (texelFormat(volume_.info().storage).bytes + (on ? kGradientTexelBytes : 0));
+  dropTextures();
+  return true;
 }
 
 std::array<int, 3> BrickAtlas::atlasSize() const {
@@ -226,9 +284,10 @@ void BrickAtlas::allocate(std::int64_t wanted) {
   if (std::int64_t(g[0]) * g[1] * g[2] > cap) g = slotGrid(-cap);
   slots_ = g;
   const std::int64_t capacity = std::int64_t(slots_[0]) * slots_[1] * slots_[2];
-  if (atlas_) glDeleteTextures(1, &atlas_);
+  dropTextures();
   const auto size = atlasSize();
   atlas_ = makeTexture3D(texelFormat(volume_.info().storage).internal, size[0], size[1], size[2], true);
+  if (gradients_) gradientAtlas_ = makeTexture3D(GL_RGBA16F, size[0], size[1], size[2], true);
   slotKeys_.reset(capacity, keyOffset_.back());
   stats_.atlasBytes = capacity * stats_.slotBytes;
 }
@@ -304,10 +363,7 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std
     throw std::invalid_argument("active leaves do not match the scan's leaf grid");
   const std::vector<std::int64_t> activeList = markActiveBricks(activeLeaves, view);
   stats_.budgetBytes = budget_;
-  if (atlas_ && slotKeys_.capacity() > maxSlots()) {  // a smaller budget than the atlas holds
-    glDeleteTextures(1, &atlas_);
-    atlas_ = 0;
-  }
+  if (atlas_ && slotKeys_.capacity() > maxSlots()) dropTextures();  // a smaller budget than the atlas holds
   chooseLevels(activeList, eye);
   std::vector<char> wanted;
   const std::vector<std::int64_t> keys = shownKeys(activeList, &wanted);
@@ -384,7 +440,9 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
   const int stride = slotStride();
   const TexelFormat f = texelFormat(volume_.info().storage);
   const std::size_t perBrick = std::size_t(stride) * stride * stride * f.bytes;
-  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / perBrick);
+  // About 32 MB of staging a batch, the gradients' floats included.
+  const std::size_t stagedBrick = perBrick + (gradients_ ? std::size_t(stride) * stride * stride * 4 * sizeof(float) : 0);
+  const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / stagedBrick);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::int64_t nextFree = 0;
   for (int l = 0; l + 1 < static_cast<int>(keyOffset_.size()); ++l) {
@@ -398,15 +456,24 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
     sparse::visitGrid(lv, [&](const auto& g) {
       using TreeT = typename std::decay_t<decltype(g)>::TreeType;
       const sparse::BlockTable<TreeT> table(g.tree(), lv.scan().dims);
+      using ValueT = typename TreeT::ValueType;
       std::vector<std::uint8_t> staging;
+      std::vector<float> gradients;
+      const std::size_t gradientBrick = std::size_t(stride) * stride * stride * 4;
       for (std::size_t first = 0; first < bricks.size(); first += batch) {
         const std::vector<std::int64_t> part(bricks.begin() + first,
                                              bricks.begin() + std::min(bricks.size(), first + batch));
         fillBricks(table, part, grid, brickVoxels_, stride, staging);
+        if (gradients_)
+          brickGradients(reinterpret_cast<const ValueT*>(staging.data()), part.size(), stride,
+                         glNormalization(volume_.info().storage), 1.0 / double(1 << l), gradients);
         for (std::size_t n = 0; n < part.size(); ++n) {
           const auto s = slotCoords(slotKeys_.place(key(l, part[n]), &nextFree));
           glTextureSubImage3D(atlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride, f.format,
                               f.type, staging.data() + n * perBrick);
+          if (gradients_)
+            glTextureSubImage3D(gradientAtlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride,
+                                GL_RGBA, GL_FLOAT, gradients.data() + n * gradientBrick);
           drawLock().yieldIfWaiting();  // the viewer's UI between bricks
         }
       }

@@ -105,6 +105,15 @@ class BrickAtlas {
   unsigned atlasTexture() const { return atlas_; }
   unsigned pageTableTexture() const { return pageTable_; }
   unsigned occupancyTexture() const { return occupancy_; }
+  // Precomputed gradients (render::GradientOperator::Precomputed): a second atlas in the same
+  // slots, RGBA16F, per texel the GL-normalized differences v(+1) - v(-1) along x, y and z (at
+  // level L over 2^L scan voxels: times 1 / 2^L), so that one trilinear fetch of it is the
+  // central difference of trilinear samples one voxel either side (linear maps commute; at level
+  // 0 the same value, up to half-float rounding). A slot then costs 8 bytes a texel more, within
+  // the budget. Returns whether it changed: the atlas is dropped and filled again at the next update.
+  bool setGradients(bool on);
+  bool gradients() const { return gradients_; }
+  unsigned gradientTexture() const { return gradientAtlas_; }
   const BrickAtlasStats& stats() const { return stats_; }
 
  private:
@@ -118,6 +127,7 @@ class BrickAtlas {
   void writePageTable();
 
   void allocate(std::int64_t slots);
+  void dropTextures();  // the atlas and the gradient atlas (the next update allocates again)
   std::array<int, 3> slotCoords(std::int64_t slot) const;
   std::array<int, 3> slotGrid(std::int64_t wanted) const;
   // Level-L bricks per axis, and the key of level-L brick index i.
@@ -135,7 +145,8 @@ class BrickAtlas {
   BrickSlots slotKeys_;                    // which key (a brick of some level) each slot holds
   std::vector<std::uint8_t> active_;       // per brick, by the last update
   std::vector<std::int8_t> levelOfBrick_;  // per brick, by the last update
-  unsigned atlas_ = 0, pageTable_ = 0, occupancy_ = 0;
+  unsigned atlas_ = 0, pageTable_ = 0, occupancy_ = 0, gradientAtlas_ = 0;
+  bool gradients_ = false;
   BrickAtlasStats stats_;
 };
 

@@ -441,6 +441,9 @@ void GlRaycaster::drawFullscreenTriangle(const render::FrameGeometry& g) {
 void GlRaycaster::draw(const render::RenderParams& params) {
   requireAuxVolume(params);
   updateAuxTexture(params);
+  // The gradient atlas while precomputed gradients are asked for (whatever the mode, so that
+  // switching modes does not upload the atlas again); a change refills the atlas.
+  if (atlas_->setGradients(params.gradient == render::GradientOperator::Precomputed)) activeKey_.clear();
   updateActiveLeaves(params);
   if (params.preintegrated && render::supportsPreintegration(params.mode)) updatePreintegration(params);
   const render::FrameGeometry g = render::frameGeometry(volume_.scan(), params);

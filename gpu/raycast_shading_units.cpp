@@ -29,7 +29,20 @@ const RaycastUnit& gradientUnit(render::GradientOperator op) {
                                    out->push_back("GRADIENT_SOBEL");
                                  },
                                  setGradientScale};
-  return op == render::GradientOperator::Sobel ? sobel : central;
+  static const RaycastUnit precomputed{"gradient_texture.glsl", {"uGradientAtlas"},
+                                       [](const render::RenderParams&, std::vector<std::string>* out) {
+                                         out->push_back("USE_GRADIENT");
+                                       },
+                                       [](const RaycastFrame& f, UniformWriter& w) {
+                                         setGradientScale(f, w);
+                                         w.texture("uGradientAtlas", f.atlas.gradientTexture());
+                                       }};
+  switch (op) {
+    case render::GradientOperator::Central: return central;
+    case render::GradientOperator::Sobel: return sobel;
+    case render::GradientOperator::Precomputed: return precomputed;
+  }
+  return central;
 }
 
 const RaycastUnit& safeLengthUnit() {

@@ -50,11 +50,19 @@ bool parseRenderMode(const std::string& name, RenderMode* mode) {
   return false;
 }
 
-const char* toString(GradientOperator op) { return op == GradientOperator::Sobel ? "sobel" : "central"; }
+const char* toString(GradientOperator op) {
+  switch (op) {
+    case GradientOperator::Central: return "central";
+    case GradientOperator::Sobel: return "sobel";
+    case GradientOperator::Precomputed: return "precomputed";
+  }
+  return "central";
+}
 
 bool parseGradientOperator(const std::string& name, GradientOperator* op) {
   if (name == "central") *op = GradientOperator::Central;
   else if (name == "sobel") *op = GradientOperator::Sobel;
+  else if (name == "precomputed") *op = GradientOperator::Precomputed;
   else return false;
   return true;
 }

@@ -69,7 +69,10 @@
 namespace ctvdb::render {
 
 enum class RenderMode { Iso, Dvr, DvrShaded, GmModulated, Gm2d, Gm2dShaded, Lh, LhShaded, Fs, FsShaded };
-enum class GradientOperator { Central, Sobel };
+// Central differences of trilinear samples one voxel either side (on the fly: 6 fetches), the
+// same differences precomputed per voxel into a second atlas (1 fetch, 8 bytes a voxel more:
+// gpu/brick_atlas.h), or the 3x3x3 Sobel operator (26 fetches).
+enum class GradientOperator { Central, Sobel, Precomputed };
 
 // How a mode classifies a sample: what a new mode brings (README "Adding a render mode": a GLSL
 // unit, its C++ part in gpu/raycast_classify_units.cpp and its part of the CPU reference).

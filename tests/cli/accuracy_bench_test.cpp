@@ -88,7 +88,8 @@ TEST(AccuracyBench, TablesMonotoneStepAndPlot) {
   EXPECT_EQ(lh.size(), 9u) << r.out;
 
   // Gradient operator: central then Sobel, each against both references.
-  const std::string gradient = "Gradient operator (central differences vs 3x3x3 Sobel), dvr-shaded, step 1";
+  const std::string gradient =
+      "Gradient operator (central differences, the same precomputed per voxel, 3x3x3 Sobel), dvr-shaded, step 1";
   const auto vsCentral = column(r.out, gradient, ", CPU", "PSNR (dB, RGB) vs CPU central");
   const auto vsSobel = column(r.out, gradient, ", CPU", "PSNR (dB, RGB) vs CPU sobel");
   ASSERT_EQ(vsCentral.size(), 2u) << r.out;

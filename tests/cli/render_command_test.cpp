@@ -179,7 +179,8 @@ TEST(RenderCommand, GradientPreintegrationAndAtlasBudget) {
   TempDir dir;
   const std::string scan = writeRampScan(dir);
   const std::string common = scan + " --size 48 40 --camera 30 20 1.8";
-  for (const std::string knobs : {"--mode dvr-shaded --gradient sobel", "--mode dvr --preintegrated --step 2"}) {
+  for (const std::string knobs : {"--mode dvr-shaded --gradient sobel", "--mode dvr-shaded --gradient precomputed",
+                                   "--mode dvr --preintegrated --step 2"}) {
     const RunResult ref = runCtvdb("render " + common + " " + knobs + " --reference --out " + dir.file("ref.png"));
     ASSERT_EQ(ref.exitCode, 0) << ref.err;
     const RunResult gl = runCtvdb("render " + common + " " + knobs + " --out " + dir.file("gl.png"));
@@ -189,6 +190,9 @@ TEST(RenderCommand, GradientPreintegrationAndAtlasBudget) {
   }
   const RunResult d = runCtvdb("render " + scan + " --mode dvr-shaded --gradient sobel --dump-shader");
   EXPECT_NE(d.out.find("unit: gradient_sobel.glsl"), std::string::npos);
+  const RunResult t = runCtvdb("render " + scan + " --mode dvr-shaded --gradient precomputed --dump-shader");
+  EXPECT_NE(t.out.find("unit: gradient_texture.glsl"), std::string::npos);
+  EXPECT_EQ(t.out.find("unit: gradient.glsl"), std::string::npos);
   // A budget of one brick slot: the whole scan at a coarser level.
   const RunResult small = runCtvdb("render " + common + " --mode dvr-shaded --atlas-budget-mb 0.01 --out " + dir.file("b.png"));
   ASSERT_EQ(small.exitCode, 0) << small.err;

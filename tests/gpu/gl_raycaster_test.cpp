@@ -256,6 +256,52 @@ TEST_F(GlTest, BrickedEqualsUnbricked) {
   EXPECT_EQ(whole.atlas().stats().residentBricks, 1);
 }
 
+// Precomputed central differences (one fetch of the gradient atlas) give the on-the-fly
+// gradient's image, up to half-float and filtering rounding, in every mode that uses a gradient;
+// at a coarse level (a small budget) too, where they differ by construction (one coarse texel
+// either side, not one scan voxel) but only a little. The gradient atlas is counted in the slot.
+TEST_F(GlTest, PrecomputedGradientsMatchCentralDifferences) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats, 16);
+  gl.setTransferFunction(io::transferFunctionPreset("part-translucent"));
+  const std::int64_t plainSlot = gl.atlas().stats().slotBytes;
+  for (render::RenderMode m : {render::RenderMode::Iso, render::RenderMode::DvrShaded, render::RenderMode::GmModulated}) {
+    render::RenderParams p = smallFrame(m, 21000);
+    p.camera.azimuthDeg = 25;
+    const Image central = gl.render(p);
+    p.gradient = render::GradientOperator::Precomputed;
+    const Image precomputed = gl.render(p);
+    EXPECT_TRUE(gl.atlas().gradients());
+    EXPECT_NE(gl.atlas().gradientTexture(), 0u);
+    const double db = psnr(central, precomputed);
+    std::printf("[ gradient ] %-12s precomputed vs central %.1f dB, max diff %d\n", toString(m), db,
+                maxDifference(central, precomputed));
+    EXPECT_GT(db, 45.0) << toString(m);
+    EXPECT_GT(coverage(precomputed), 0.05) << toString(m);
+  }
+  const std::int64_t texels = std::int64_t(gl.atlas().slotStride()) * gl.atlas().slotStride() * gl.atlas().slotStride();
+  EXPECT_EQ(gl.atlas().stats().slotBytes, plainSlot + 8 * texels);
+  EXPECT_EQ(gl.atlas().stats().atlasBytes % gl.atlas().stats().slotBytes, 0);
+
+  // The fixed textures and six slots either way (too few for level 0): the same levels of detail.
+  render::RenderParams p = smallFrame(render::RenderMode::DvrShaded, 21000);
+  const std::int64_t fixed = gl.memoryStats().fixed();
+  gl.setAtlasBudget(fixed + plainSlot * 6);
+  const Image coarseCentral = gl.render(p);
+  EXPECT_FALSE(gl.atlas().gradients());
+  const int level = gl.atlas().stats().finestLevel();
+  EXPECT_GT(level, 0);
+  gl.setAtlasBudget(fixed + (plainSlot + 8 * texels) * 6);
+  p.gradient = render::GradientOperator::Precomputed;
+  const Image coarsePrecomputed = gl.render(p);
+  EXPECT_EQ(gl.atlas().stats().finestLevel(), level);
+  EXPECT_EQ(gl.atlas().stats().atlasBytes, 6 * (plainSlot + 8 * texels));
+  const double db = psnr(coarseCentral, coarsePrecomputed);
+  std::printf("[ gradient ] dvr-shaded at level %d: precomputed vs central %.1f dB\n", gl.atlas().stats().finestLevel(), db);
+  EXPECT_GT(db, 30.0);
+}
+
 TEST_F(GlTest, ResidentBricksAreNotUploadedAgain) {
   const sparse::Volume v = phantomVolume();
   const sparse::LeafStats stats = sparse::computeLeafStats(v);

@@ -29,6 +29,7 @@ Session fullSession() {
   s.render.isoValue = 123.456;
   s.render.isoRefinement = 4;
   s.render.skipping = false;
+  s.render.gradient = render::GradientOperator::Precomputed;
   s.render.background = {0.1f, 0.2f, 0.3f, 1.0f};
   s.render.light = {0.1, 0.2, 0.3, 40};
   s.render.camera = {12.5, -33.3, 2.25, 40, {0, 0, 0}};
@@ -64,6 +65,7 @@ TEST(Session, RoundTripsEveryFieldExactly) {
   const std::string text = test::readText(dir.file("a.session"));
   EXPECT_NE(text.find("\"ctvdb-session\": 1"), std::string::npos);
   EXPECT_NE(text.find("\"mode\": \"lh-shaded\""), std::string::npos);
+  EXPECT_NE(text.find("\"gradient\": \"precomputed\""), std::string::npos);
   EXPECT_NE(text.find("\"kind\": \"free\""), std::string::npos);
   // The pan is in the camera; cameraTarget mirrors it on reading.
   EXPECT_EQ(back.render.camera.target, s.render.camera.target);
@@ -126,6 +128,8 @@ TEST(Session, BrokenSessionsNameTheFileAndTheProblem) {
       {R"({"ctvdb-session": 1, "scan": {"path": "x", "type": "int64"}})", "scan.type"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"mode": "xray"}})", "render.mode"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"step": 0}})", "render.step: must be a number > 0"},
+      {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"gradient": "fast"}})",
+       "render.gradient: must be central, precomputed or sobel"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"atlas_budget_mb": 0}})", "render.atlas_budget_mb"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "render": {"atlas_budget_mb": "big"}})", "render.atlas_budget_mb"},
       {R"({"ctvdb-session": 1, "scan": {"path": "x"}, "camera": {"distance": "far"}})", "camera.distance"},

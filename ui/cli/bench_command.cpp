@@ -1,5 +1,6 @@
 // ctvdb bench ingest|histogram|lh|pores-accuracy|pores|render-budget|render|accuracy: the
 // command line of the benchmarks in bench/ (bench/benchmarks.h), which take plain structs.
+#include <map>
 #include <memory>
 
 #include "bench/benchmarks.h"
@@ -101,6 +102,12 @@ void addRenderBenches(CLI::App& benches) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", a->json, "Print one JSON object keyed by mode");
   cmd->add_flag("--no-vtk", a->noVtk, "Skip the VTK comparison");
+  cmd->add_option("--gradient", a->gradient,
+                  "Gradient of the shaded and gradient modes: central (default), precomputed (stored per voxel) or sobel")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, render::GradientOperator>{
+          {"central", render::GradientOperator::Central},
+          {"precomputed", render::GradientOperator::Precomputed},
+          {"sobel", render::GradientOperator::Sobel}}));
   cmd->add_flag("--all-modes", a->allModes,
                 "Also gm2d, gm2d-shaded, lh, lh-shaded, fs and fs-shaded (computes the LH values and the feature size "
                 "first; their CPU seconds are in the output)");

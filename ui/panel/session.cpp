@@ -220,7 +220,8 @@ bool Session::operator==(const Session& o) const {
   const bool renderEqual =
       a.mode == b.mode && a.stepVoxels == b.stepVoxels && a.earlyTermination == b.earlyTermination &&
       a.jitter == b.jitter && a.jitterSeed == b.jitterSeed && a.isoValue == b.isoValue &&
-      a.isoRefinement == b.isoRefinement && a.skipping == b.skipping && a.camera.azimuthDeg == b.camera.azimuthDeg &&
+      a.isoRefinement == b.isoRefinement && a.skipping == b.skipping && a.gradient == b.gradient &&
+      a.camera.azimuthDeg == b.camera.azimuthDeg &&
       a.camera.elevationDeg == b.camera.elevationDeg && a.camera.distance == b.camera.distance &&
       a.camera.fovYDeg == b.camera.fovYDeg && a.clip.enabled == b.clip.enabled && a.clip.min == b.clip.min &&
       a.clip.max == b.clip.max && a.clip.layer == b.clip.layer && a.clip.illuminated == b.clip.illuminated &&
@@ -253,6 +254,7 @@ std::string formatSession(const Session& s) {
                  {"iso_value", r.isoValue},
                  {"iso_refinement", r.isoRefinement},
                  {"skipping", r.skipping},
+                 {"gradient", render::toString(r.gradient)},
                  {"background", json::array({r.background[0], r.background[1], r.background[2], r.background[3]})},
                  {"light", {{"ka", r.light.ka}, {"kd", r.light.kd}, {"ks", r.light.ks}, {"shininess", r.light.shininess}}}};
   j["render"]["atlas_budget_mb"] = s.atlasBudgetMb ? json(*s.atlasBudgetMb) : json("auto");
@@ -377,6 +379,9 @@ void readRender(const json& j, Session& s) {
   if (refinement < 0 || refinement > 64) throw KeyError("render.iso_refinement", "must be in 0..64");
   r.isoRefinement = static_cast<int>(refinement);
   r.skipping = getBool(*rj, "skipping", "render.", r.skipping);
+  const std::string gradient = getString(*rj, "gradient", "render.", render::toString(r.gradient));
+  if (!render::parseGradientOperator(gradient, &r.gradient))
+    throw KeyError("render.gradient", "must be central, precomputed or sobel");
   if (const json* bg = member(*rj, "background")) {
     const auto c = colour(*bg, "render.background");
     for (int k = 0; k < 4; ++k) r.background[static_cast<std::size_t>(k)] = static_cast<float>(c[static_cast<std::size_t>(k)]);

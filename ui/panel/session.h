@@ -14,6 +14,7 @@
 //                 "step": 1.0, "coarse_step": 4.0,   // full step; step while the camera moves
 //                 "early_termination": 0.98, "jitter": false, "jitter_seed": 1,
 //                 "iso_value": 0.0, "iso_refinement": 8, "skipping": true,
+//                 "gradient": "central",       // or "precomputed", "sobel" (absent: central)
 //                 "background": [0, 0, 0, 1],
 //                 "atlas_budget_mb": "auto",   // GPU brick atlas budget, MiB > 0, or "auto" (what
 //                                              // the driver says, render/gpu_memory_budget.h); added in 1,
@@ -85,7 +86,7 @@ struct SessionViews {
 
 struct Session {
   SessionScan scan;
-  // mode, stepVoxels, earlyTermination, jitter, jitterSeed, isoValue, isoRefinement, skipping,
+  // mode, stepVoxels, earlyTermination, jitter, jitterSeed, isoValue, isoRefinement, skipping, gradient,
   // camera (its target is the pan), clip, light, background. width and height are the window's business: not saved.
   render::RenderParams render;
   double coarseStep = 4.0;                  // progressive refinement's step while moving

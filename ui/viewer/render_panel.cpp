@@ -78,6 +78,12 @@ void RenderPanel::drawQuality(ViewerState& s) {
   ImGui::SliderFloat("moving", &s.movingScale, 0.125f, 1.0f, "%.2f");
   ImGui::SameLine();
   ImGui::Checkbox("Empty-space skipping", &s.params.skipping);
+  bool precomputed = s.params.gradient == render::GradientOperator::Precomputed;
+  if (ImGui::Checkbox("Precomputed gradients", &precomputed))
+    s.params.gradient = precomputed ? render::GradientOperator::Precomputed : render::GradientOperator::Central;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Shaded modes read one stored gradient a sample instead of six samples: faster on a CPU "
+                      "renderer, 8 bytes a voxel more GPU memory (fewer bricks at full resolution within the budget)");
 }
 
 void RenderPanel::drawClipBox(ViewerState& s) {
