@@ -128,12 +128,21 @@ add_executable(ctvdb ui/cli/main.cpp)
 foreach(target ctvdb_io ctvdb_sparse ctvdb_render ctvdb_gpu ctvdb_panel ctvdb_viewer ctvdb_bench ctvdb_cli ctvdb)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:ctvdb_warnings>)
 endforeach()
-# TBB's scalable allocator replaces malloc: ingest allocates millions of leaf buffers from
-# several threads, which glibc malloc serialises.
+# jemalloc replaces malloc: ingest allocates millions of leaf buffers from several threads (which
+# glibc malloc serialises), and with transparent huge pages (malloc_conf in ui/cli/main.cpp) their
+# first touch takes 4.5 k page faults instead of 85 k on a 512^3 uint16 scan (bench/RESULTS.md).
+# Where it is missing, TBB's scalable allocator (which asks for huge pages only where the
+# system's THP mode is "always", not the usual "madvise"). Not under the sanitizers: they replace
+# malloc themselves.
 target_link_libraries(ctvdb PRIVATE ctvdb_cli TBB::tbb)
-# Not under the sanitizers: they replace malloc themselves.
+find_library(CTVDB_JEMALLOC NAMES jemalloc)
 if(NOT CTVDB_SANITIZE_ADDRESS AND NOT CTVDB_SANITIZE_THREAD AND NOT CTVDB_FUZZ)
-  target_link_libraries(ctvdb PRIVATE TBB::tbbmalloc_proxy)
+  if(CTVDB_JEMALLOC)
+    target_link_libraries(ctvdb PRIVATE ${CTVDB_JEMALLOC})
+  else()
+    message(WARNING "jemalloc not found (Debian: libjemalloc-dev): ctvdb uses TBB's allocator, without huge pages")
+    target_link_libraries(ctvdb PRIVATE TBB::tbbmalloc_proxy)
+  endif()
 endif()
 
 # python/: the Python bindings (`import ctvdb`), the inspection report and the Dask batch
@@ -233,6 +242,9 @@ if(CTVDB_BUILD_TESTS)
   target_compile_definitions(ctvdb_cli_tests PRIVATE
     CTVDB_EXE="$<TARGET_FILE:ctvdb>" CTVDB_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     CTVDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(CTVDB_JEMALLOC AND NOT CTVDB_SANITIZE_ADDRESS AND NOT CTVDB_SANITIZE_THREAD AND NOT CTVDB_FUZZ)
+    target_compile_definitions(ctvdb_cli_tests PRIVATE CTVDB_WITH_JEMALLOC)
+  endif()
   add_dependencies(ctvdb_cli_tests ctvdb)
   gtest_discover_tests(ctvdb_cli_tests DISCOVERY_TIMEOUT 60)
 

@@ -88,11 +88,13 @@ void benchIngest(const IngestBenchArgs& a) {
   readThrough(a.scan.path, a.scan);
   const Timed read = readThrough(a.scan.path, a.scan);
   const std::int64_t baseline = currentResidentBytes();
+  const std::int64_t faults0 = minorPageFaults();
   const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();
   const sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
   const double seconds = secondsSince(t0);
   const double cpu = cpuSeconds() - cpu0;
+  const std::int64_t faults = minorPageFaults() - faults0;
   const std::int64_t peak = peakResidentBytes();
   nlohmann::json j;
   j["scan"] = a.scan.path;
@@ -102,6 +104,8 @@ void benchIngest(const IngestBenchArgs& a) {
   j["ingest_MB_per_s"] = v.denseBytes() / 1e6 / seconds;
   j["ingest_cpu_seconds"] = cpu;
   j["ingest_cpu_seconds_per_GB"] = cpu / (v.denseBytes() / 1e9);
+  j["ingest_minor_page_faults"] = faults;
+  j["allocator"] = allocatorInUse();
   if (read.seconds > 0) {
     j["read_seconds"] = read.seconds;
     j["read_cpu_seconds"] = read.cpu;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <algorithm>
 
+#include <dlfcn.h>
 #include <sys/resource.h>
 
 namespace ctvdb::bench {
@@ -34,6 +35,23 @@ double cpuSeconds() {
   rusage u{};
   if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+std::int64_t minorPageFaults() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return -1;
+  return u.ru_minflt;
+}
+
+std::string allocatorInUse() {
+  // jemalloc's mallctl, looked up where malloc is: present only when jemalloc is linked.
+  using Mallctl = int (*)(const char*, void*, std::size_t*, void*, std::size_t);
+  const auto mallctl = reinterpret_cast<Mallctl>(::dlsym(RTLD_DEFAULT, "mallctl"));
+  if (!mallctl) return "not jemalloc";
+  const char* thp = nullptr;
+  std::size_t size = sizeof(thp);
+  if (mallctl("opt.thp", &thp, &size, nullptr, 0) != 0 || !thp) return "jemalloc";
+  return std::string("jemalloc, thp ") + thp;
 }
 
 int threadsInForce() {

@@ -10,6 +10,14 @@
 #include "io/progress.h"
 #include "ui/cli/commands.h"
 
+// jemalloc (the allocator ctvdb links, CMakeLists.txt) reads this when it starts: transparent huge
+// pages for the memory it maps (it madvises them), because the first touch of a scan's fresh
+// leaves is otherwise a page fault every 4 KB. MALLOC_CONF in the environment overrides it.
+// Unused where another allocator is linked.
+extern "C" {
+const char* malloc_conf = "thp:always,metadata_thp:auto";
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"ctvdb " CTVDB_VERSION ": industrial CT scans in OpenVDB trees: pores, histograms, rendering"};
   app.set_version_flag("--version", std::string("ctvdb ") + CTVDB_VERSION);
