@@ -277,10 +277,11 @@ void gradientTable(AccuracyRun& run) {
     rows.push_back({"gradient", name + ", GL", ms, vsSobel, gpu::psnr(img, sobelReference)});
   }
   run.report.table("gradient",
-                   "Gradient operator (central differences, the same precomputed per voxel, 3x3x3 Sobel), dvr-shaded, step 1",
+                   "Gradient operator (central differences, the same precomputed per voxel, 3x3x3 Sobel), "
+                   "dvr-shaded, step 1",
                    rows,
-                   {"Precomputed reads one trilinear sample of a second atlas (RGBA16F, 8 bytes a voxel more GPU memory) "
-                    "instead of 6: the same central differences up to half-float rounding. "
+                   {"Precomputed reads one trilinear sample of a second atlas (RGBA16F, 8 bytes a voxel more GPU "
+                    "memory) instead of 6: the same central differences up to half-float rounding. "
                     "Sobel reads 26 trilinear samples a gradient instead of 6 and smooths the normals; there is no "
                     "ground-truth normal for a scan, so each operator is measured against both fine-step references. "
                     "Central differences stay the default: cheaper, and Sobel's smoothing is a change of look, not a "

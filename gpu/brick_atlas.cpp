@@ -95,7 +95,9 @@ void brickGradients(const ValueT* bricks, std::size_t count, int stride, double 
       const int z = static_cast<int>(job % stride);
       const ValueT* v = bricks + n * perBrick;
       float* g = out.data() + (n * perBrick + std::size_t(z) * stride * stride) * 4;
-      auto at = [&](int x, int y, int zz) { return static_cast<float>(v[(std::size_t(zz) * stride + y) * stride + x]); };
+      auto at = [&](int x, int y, int zz) {
+        return static_cast<float>(v[(std::size_t(zz) * stride + y) * stride + x]);
+      };
       const int zm = std::max(z - 1, 0), zp = std::min(z + 1, stride - 1);
       for (int y = 0; y < stride; ++y) {
         const int ym = std::max(y - 1, 0), yp = std::min(y + 1, stride - 1);
@@ -184,6 +186,11 @@ bool BrickAtlas::setGradients(bool on) {
   stats_.slotBytes = texels * (texelFormat(volume_.info().storage).bytes + (on ? kGradientTexelBytes : 0));
   dropTextures();
   return true;
+}
+
+double BrickAtlas::gradientTexelScale() const {
+  if (volume_.info().storage != sparse::StorageType::Float) return 1.0;
+  return std::max(1.0, 2.0 * std::max(std::abs(volume_.info().minValue), std::abs(volume_.info().maxValue)));
 }
 
 std::array<int, 3> BrickAtlas::atlasSize() const {
@@ -441,7 +448,8 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
   const TexelFormat f = texelFormat(volume_.info().storage);
   const std::size_t perBrick = std::size_t(stride) * stride * stride * f.bytes;
   // About 32 MB of staging a batch, the gradients' floats included.
-  const std::size_t stagedBrick = perBrick + (gradients_ ? std::size_t(stride) * stride * stride * 4 * sizeof(float) : 0);
+  const std::size_t gradientBytes = std::size_t(stride) * stride * stride * 4 * sizeof(float);
+  const std::size_t stagedBrick = perBrick + (gradients_ ? gradientBytes : 0);
   const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / stagedBrick);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::int64_t nextFree = 0;
@@ -466,7 +474,8 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
         fillBricks(table, part, grid, brickVoxels_, stride, staging);
         if (gradients_)
           brickGradients(reinterpret_cast<const ValueT*>(staging.data()), part.size(), stride,
-                         glNormalization(volume_.info().storage), 1.0 / double(1 << l), gradients);
+                         glNormalization(volume_.info().storage) * gradientTexelScale(), 1.0 / double(1 << l),
+                         gradients);
         for (std::size_t n = 0; n < part.size(); ++n) {
           const auto s = slotCoords(slotKeys_.place(key(l, part[n]), &nextFree));
           glTextureSubImage3D(atlas_, 0, s[0] * stride, s[1] * stride, s[2] * stride, stride, stride, stride, f.format,

@@ -114,6 +114,10 @@ class BrickAtlas {
   bool setGradients(bool on);
   bool gradients() const { return gradients_; }
   unsigned gradientTexture() const { return gradientAtlas_; }
+  // What the gradient atlas's texels were divided by: 1 for R8 and R16 (differences of
+  // normalized values lie in [-1, 1]), twice the largest |value| for R32F, so that half floats
+  // hold every difference of a float scan whatever its units.
+  double gradientTexelScale() const;
   const BrickAtlasStats& stats() const { return stats_; }
 
  private:

@@ -36,6 +36,7 @@ const RaycastUnit& gradientUnit(render::GradientOperator op) {
                                        [](const RaycastFrame& f, UniformWriter& w) {
                                          setGradientScale(f, w);
                                          w.texture("uGradientAtlas", f.atlas.gradientTexture());
+                                         w.set("uGradientTexelScale", float(f.atlas.gradientTexelScale()));
                                        }};
   switch (op) {
     case render::GradientOperator::Central: return central;

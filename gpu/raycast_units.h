@@ -32,7 +32,8 @@ const RaycastUnit& jitterUnit();         // jitter.glsl
 const RaycastUnit& compositeUnit();      // composite.glsl: straight colour, opacity-corrected
 
 // gpu/raycast_shading_units.cpp: the gradient, the normal, modulation and lighting.
-const RaycastUnit& gradientUnit(render::GradientOperator op);  // gradient.glsl, gradient_sobel.glsl, gradient_texture.glsl
+// gradient.glsl, gradient_texture.glsl (precomputed), gradient_sobel.glsl
+const RaycastUnit& gradientUnit(render::GradientOperator op);
 const RaycastUnit& safeLengthUnit();     // safe_length.glsl: |g|, and 1 / the scan's largest
 const RaycastUnit& clipBoxUnit();        // clip_box.glsl: the illuminated clip layer's normal
 const RaycastUnit& shadingNormalUnit();  // shading_normal.glsl: the sample's normal

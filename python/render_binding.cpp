@@ -61,7 +61,8 @@ render::RenderParams paramsFor(const FrameArgs& a, const sparse::ScanAnalysis& a
   if (a.pores && !render::isFs(p.mode)) throw std::invalid_argument("pores: only with mode fs");
   if (a.preintegrated && !render::supportsPreintegration(p.mode))
     throw std::invalid_argument("preintegrated: only with mode dvr or dvr-shaded");
-  if (!render::parseGradientOperator(a.gradient, &p.gradient)) throw std::invalid_argument("gradient: central, precomputed or sobel");
+  if (!render::parseGradientOperator(a.gradient, &p.gradient))
+    throw std::invalid_argument("gradient: central, precomputed or sobel");
   p.preintegrated = a.preintegrated;
   p.jitter = a.jitter;
   if (!a.clip.empty()) {

@@ -219,6 +219,9 @@ TEST_F(GlTest, Int16AndFloatScansMatchReference) {
     const char* what = type == io::VoxelType::Int16 ? "int16" : "float32";
     for (render::RenderMode m : {render::RenderMode::Iso, render::RenderMode::DvrShaded})
       expectMatchesReference(v, tf, smallFrame(m, 1000), gl, stats.gradientMax, what);
+    render::RenderParams p = smallFrame(render::RenderMode::DvrShaded, 1000);
+    p.gradient = render::GradientOperator::Precomputed;  // half floats hold a float scan's differences
+    expectMatchesReference(v, tf, p, gl, stats.gradientMax, what);
   }
 }
 
@@ -266,7 +269,9 @@ TEST_F(GlTest, PrecomputedGradientsMatchCentralDifferences) {
   GlRaycaster gl(v, stats, 16);
   gl.setTransferFunction(io::transferFunctionPreset("part-translucent"));
   const std::int64_t plainSlot = gl.atlas().stats().slotBytes;
-  for (render::RenderMode m : {render::RenderMode::Iso, render::RenderMode::DvrShaded, render::RenderMode::GmModulated}) {
+  const render::RenderMode modes[] = {render::RenderMode::Iso, render::RenderMode::DvrShaded,
+                                      render::RenderMode::GmModulated};
+  for (render::RenderMode m : modes) {
     render::RenderParams p = smallFrame(m, 21000);
     p.camera.azimuthDeg = 25;
     const Image central = gl.render(p);
@@ -298,7 +303,7 @@ TEST_F(GlTest, PrecomputedGradientsMatchCentralDifferences) {
   EXPECT_EQ(gl.atlas().stats().finestLevel(), level);
   EXPECT_EQ(gl.atlas().stats().atlasBytes, 6 * (plainSlot + 8 * texels));
   const double db = psnr(coarseCentral, coarsePrecomputed);
-  std::printf("[ gradient ] dvr-shaded at level %d: precomputed vs central %.1f dB\n", gl.atlas().stats().finestLevel(), db);
+  std::printf("[ gradient ] dvr-shaded at level %d: precomputed vs central %.1f dB\n", level, db);
   EXPECT_GT(db, 30.0);
 }
 

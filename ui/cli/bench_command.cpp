@@ -103,7 +103,8 @@ void addRenderBenches(CLI::App& benches) {
   cmd->add_flag("--json", a->json, "Print one JSON object keyed by mode");
   cmd->add_flag("--no-vtk", a->noVtk, "Skip the VTK comparison");
   cmd->add_option("--gradient", a->gradient,
-                  "Gradient of the shaded and gradient modes: central (default), precomputed (stored per voxel) or sobel")
+                  "Gradient of the shaded and gradient modes: central (default), precomputed (stored per voxel) "
+                  "or sobel")
       ->transform(CLI::CheckedTransformer(std::map<std::string, render::GradientOperator>{
           {"central", render::GradientOperator::Central},
           {"precomputed", render::GradientOperator::Precomputed},

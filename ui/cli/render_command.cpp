@@ -305,8 +305,8 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_flag("--reference", a->reference, "Render with the CPU reference raycaster instead of GL");
   cmd->add_flag("--dump-shader", a->dumpShader, "Print the composed fragment shader to stdout");
   cmd->add_option("--gradient", a->gradient,
-                  "Gradient operator: central (default), precomputed (the same central differences stored per voxel: one "
-                  "fetch a sample, 8 bytes a voxel more of GPU memory) or sobel (3x3x3)")
+                  "Gradient operator: central (default), precomputed (the same central differences stored per "
+                  "voxel: one fetch a sample, 8 bytes a voxel more of GPU memory) or sobel (3x3x3)")
       ->check(CLI::IsMember({"central", "precomputed", "sobel"}));
   cmd->add_flag("--preintegrated", a->preintegrated, "dvr, dvr-shaded: pre-integrated 1D transfer function (Engel et al. 2001)");
   cmd->add_option("--atlas-budget-mb", a->atlasBudgetMb,
