@@ -35,7 +35,9 @@ def render(scan: Scan, mode: str = "dvr-shaded", tf: Union[None, str, os.PathLik
     inclusive. camera: (azimuth, elevation, distance) in degrees, degrees, box diagonals. size:
     (width, height). pores: for mode fs, the pores of find_pores on this scan: only they are
     coloured (without it, the feature size with the derived settings, as the CLI). background:
-    RGBA in [0, 1]. Raises ctvdb.GlUnavailable where no GL 4.5 context can be made.
+    RGBA in [0, 1]. gradient: central (default), precomputed (the same differences stored per
+    voxel: one fetch a sample, 8 bytes a voxel more GPU memory) or sobel. Raises
+    ctvdb.GlUnavailable where no GL 4.5 context can be made.
     """
     tf_path, preset = "", "part"
     if tf is not None:

@@ -249,6 +249,14 @@ class RenderTest(TempDirTest):
         with self.assertRaises(ValueError):
             ctvdb.render(self.scan, size=(0, 10))
 
+    def test_precomputed_gradients_give_the_central_image(self):
+        central = ctvdb.render(self.scan, mode="dvr-shaded", size=(96, 80))
+        precomputed = ctvdb.render(self.scan, mode="dvr-shaded", size=(96, 80), gradient="precomputed")
+        assert_not_blank(self, precomputed)
+        self.assertLessEqual(int(np.abs(central.astype(int) - precomputed.astype(int)).max()), 2)
+        with self.assertRaises(ValueError):
+            ctvdb.render(self.scan, gradient="prewitt")
+
 
 class CancelTest(TempDirTest):
     @classmethod
