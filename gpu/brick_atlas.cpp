@@ -381,10 +381,14 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std
   uploadBricks(missing);
   stats_.uploadedBricks = static_cast<std::int64_t>(missing.size());
   writePageTable();
-  // Per leaf 0 where active, else its distance to the nearest active leaf (gpu/leaf_distance.h).
-  const std::vector<std::uint8_t> distance = chessboardLeafDistance(activeLeaves, leaves_);
-  glTextureSubImage3D(occupancy_, 0, 0, 0, 0, leaves_[0], leaves_[1], leaves_[2], GL_RED_INTEGER, GL_UNSIGNED_BYTE,
-                      distance.data());
+  // Per leaf 0 where active, else its distance to the nearest active leaf (gpu/leaf_distance.h);
+  // again only when the active leaves changed (an update for the view alone keeps them).
+  if (activeLeaves != occupancyOf_) {
+    const std::vector<std::uint8_t> distance = chessboardLeafDistance(activeLeaves, leaves_);
+    glTextureSubImage3D(occupancy_, 0, 0, 0, 0, leaves_[0], leaves_[1], leaves_[2], GL_RED_INTEGER, GL_UNSIGNED_BYTE,
+                        distance.data());
+    occupancyOf_ = activeLeaves;
+  }
   stats_.activeVoxelBytes = stats_.activeLeaves * kLeafVoxelCount * texelFormat(volume_.info().storage).bytes;
 }
 

@@ -149,6 +149,7 @@ class BrickAtlas {
   BrickSlots slotKeys_;                    // which key (a brick of some level) each slot holds
   std::vector<std::uint8_t> active_;       // per brick, by the last update
   std::vector<std::int8_t> levelOfBrick_;  // per brick, by the last update
+  std::vector<std::uint8_t> occupancyOf_;  // the active leaves the occupancy texture was made from
   unsigned atlas_ = 0, pageTable_ = 0, occupancy_ = 0, gradientAtlas_ = 0;
   bool gradients_ = false;
   BrickAtlasStats stats_;
