@@ -192,6 +192,35 @@ TEST_F(ViewTools, FrameStatisticsWhileAFullStepImageIsComputed) {
   EXPECT_GE(frames["render_full"]["count"].get<int>(), 2);
   EXPECT_GE(state["render_worker"]["frames_drawn"].get<int>(), 2);
   EXPECT_EQ(state["step"].get<double>(), 0.5);
+  // llvmpipe: the render thread on a screen of its own (ui/viewer/render_worker.h).
+  EXPECT_EQ(state["render_worker"]["context"], "own screen");
+}
+
+// The other way, a GPU driver's: the render thread's hidden window shares the window's objects
+// and the two take turns at GL. The same frames come, and the same picture below the read-out line.
+TEST_F(ViewTools, TheRenderThreadSharingTheWindowsContextDrawsTheSameImage) {
+  TempDir own, shared;
+  const std::string script = "ui wait-views\n";
+  const json a = run(own, script);
+  ::setenv("CTVDB_RENDER_CONTEXT", "shared", 1);
+  const json b = run(shared, script);
+  ::unsetenv("CTVDB_RENDER_CONTEXT");
+  EXPECT_EQ(a["render_worker"]["context"], "own screen");
+  EXPECT_EQ(b["render_worker"]["context"], "shared with the window");
+  EXPECT_TRUE(b["errors"].empty()) << b["errors"].dump();
+  EXPECT_GE(b["render_worker"]["frames_drawn"].get<int>(), 1);
+  const auto pa = ctvdb::io::readPng(own.file("shot.png")), pb = ctvdb::io::readPng(shared.file("shot.png"));
+  const json& rect = a["rects"]["view"];
+  ASSERT_EQ(rect, b["rects"]["view"]);
+  const int x0 = static_cast<int>(rect[0].get<double>()), y0 = static_cast<int>(rect[1].get<double>());
+  int differ = 0;  // below the read-out line at the top (it shows the render times)
+  for (int y = 24; y < static_cast<int>(rect[3].get<double>()); y += 4)
+    for (int x = 0; x < static_cast<int>(rect[2].get<double>()); x += 4) {
+      const int px = x0 + x, py = y0 + y;
+      if (pixelAt(pa, px, py) != pixelAt(pb, px, py)) ++differ;
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(nonBackgroundFraction(pa, rect), 0.05);
 }
 
 }  // namespace

@@ -84,7 +84,9 @@ void ViewerApp::writeDumpState(const std::string& path) const {
   j["step"] = s.params.stepVoxels;
   const RendererStatus r = view3d_->status();
   j["atlas"] = atlasJson(s, r);
-  j["render_worker"] = {{"frames_drawn", r.framesDrawn}, {"frames_dropped", r.framesDropped}};
+  j["render_worker"] = {{"frames_drawn", r.framesDrawn},
+                        {"frames_dropped", r.framesDropped},
+                        {"context", renderContextName(r.context)}};
   j["pores"] = s.pores.pores().size();
   j["selected_pore"] = s.pores.selectedId();
   if (const auto circle = view3d_->poreCircle()) j["pore_circle"] = *circle;

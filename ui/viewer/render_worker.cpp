@@ -1,37 +1,56 @@
 #include "ui/viewer/render_worker.h"
 
-#define GL_GLEXT_PROTOTYPES
-#include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
 
-#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 
 #include "gpu/banded_render.h"
 #include "gpu/draw_lock.h"
-#include "ui/viewer/gl_texture.h"
+#include "gpu/egl_context.h"
+#include "gpu/worker_context.h"
 
 namespace ctvdb::viewer {
 
-// One texture handed from the worker to the UI: `ready` fences the worker's upload (the UI's
-// context waits on it before drawing), `released` the UI's last draw with it (the worker waits
-// on it before writing the texture again).
-struct RenderWorker::Slot {
-  GlTexture texture;
-  GLsync ready = nullptr, released = nullptr;
-};
+const char* renderContextName(RenderContextKind kind) {
+  return kind == RenderContextKind::OwnScreen ? "own screen" : "shared with the window";
+}
 
 namespace {
 
-void deleteSync(GLsync& s) {
-  if (s) glDeleteSync(s);
-  s = nullptr;
+bool isLlvmpipe(const gpu::GlContext& context) { return context.description().find("llvmpipe") != std::string::npos; }
+
+// CTVDB_RENDER_CONTEXT=shared: the hidden window sharing the window's objects even on llvmpipe.
+bool sharedAsked() {
+  const char* v = std::getenv("CTVDB_RENDER_CONTEXT");
+  return v && std::strcmp(v, "shared") == 0;
 }
 
 }  // namespace
 
-RenderWorker::RenderWorker(gpu::GlfwContext& window) : context_(window) {
-  thread_ = std::thread([this] { loop(); });
+RenderWorker::RenderWorker(gpu::GlfwContext& window) {
+  if (isLlvmpipe(window) && !sharedAsked()) {
+    kind_ = RenderContextKind::OwnScreen;
+    thread_ = std::thread([this] { run(nullptr); });
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [&] { return started_; });
+    if (contextError_.empty()) return;
+    lock.unlock();
+    thread_.join();  // no EGL context of its own here: share the window's
+  }
+  kind_ = RenderContextKind::SharedWithWindow;
+  turns_ = &gpu::drawLock();
+  shared_ = std::make_unique<gpu::WorkerGlContext>(window);  // GLFW: on the main thread
+  contextError_.clear();
+  started_ = false;
+  thread_ = std::thread([this] { run(shared_.get()); });
+  std::unique_lock<std::mutex> lock(mutex_);
+  wake_.wait(lock, [&] { return started_; });
+  if (contextError_.empty()) return;
+  lock.unlock();
+  thread_.join();
+  throw gpu::GlUnavailable(contextError_);
 }
 
 RenderWorker::~RenderWorker() {
@@ -53,23 +72,19 @@ void RenderWorker::submit(const RenderScene& scene, const RenderRequest& request
 }
 
 std::optional<RenderedFrame> RenderWorker::takeFrame() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!readyFrame_) return std::nullopt;
-  if (ready_ >= 0) {
-    Slot& s = *slots_[static_cast<std::size_t>(ready_)];
-    if (s.ready) glWaitSync(s.ready, 0, GL_TIMEOUT_IGNORED);  // the GPU waits, not this thread
-    deleteSync(s.ready);
-    if (shown_ >= 0) {
-      Slot& old = *slots_[static_cast<std::size_t>(shown_)];
-      deleteSync(old.released);
-      old.released = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);  // after every draw that showed it
-      glFlush();
-    }
-    shown_ = ready_;
-    ready_ = -1;
+  std::optional<gpu::Image> image;
+  std::optional<RenderedFrame> frame;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    image = std::move(readyImage_);
+    frame = std::move(readyFrame_);
+    readyImage_.reset();
+    readyFrame_.reset();
   }
-  std::optional<RenderedFrame> frame = std::move(readyFrame_);
-  readyFrame_.reset();
+  if (image) {
+    shown_.upload(image->width, image->height, image->rgba);
+    frame->texture = shown_.id();
+  }
   return frame;
 }
 
@@ -78,9 +93,35 @@ RendererStatus RenderWorker::status() const {
   return status_;
 }
 
+// The worker's context: its own (EGL on a screen of its own, made and destroyed here), or the
+// hidden window sharing the window's objects, made on the main thread and current here.
+void RenderWorker::run(gpu::WorkerGlContext* shared) {
+  std::unique_ptr<gpu::EglContext> own;
+  std::string error;
+  try {
+    if (shared) shared->makeCurrent();
+    else own = std::make_unique<gpu::EglContext>();  // current on this thread
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    contextError_ = error;
+    started_ = true;
+    status_.context = kind_;
+  }
+  wake_.notify_all();
+  if (!error.empty()) return;
+  loop();
+  {
+    std::unique_lock<gpu::DrawLock> gl;
+    if (turns_) gl = std::unique_lock<gpu::DrawLock>(*turns_);
+    raycaster_.reset();
+  }
+  if (shared) shared->release();
+}
+
 void RenderWorker::loop() {
-  context_.makeCurrent();
-  for (auto& s : slots_) s = std::make_unique<Slot>();
   for (;;) {
     std::pair<RenderScene, RenderRequest> job;
     {
@@ -92,24 +133,7 @@ void RenderWorker::loop() {
       drawingFull_ = !job.second.coarse;
     }
     try {
-      {
-        std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());  // uploads
-        applyScene(job.first);
-      }
-      if (!raycaster_) throw std::runtime_error(status().error.empty() ? "no scan" : status().error);
-      const auto t0 = std::chrono::steady_clock::now();
-      // Full-step frames give up as soon as the UI wants another; coarse ones are always shown.
-      const bool coarse = job.second.coarse;
-      const std::optional<gpu::Image> image =
-          gpu::renderInBands(*raycaster_, job.second.params, coarse ? kCoarseBandMs : kBandMs, bandCost_[coarse ? 1 : 0], [&] { return !coarse && superseded(); },
-                              &gpu::drawLock());
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (image) {
-        publish(*image, job.second, ms);
-      } else {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++status_.framesDropped;
-      }
+      drawJob(job.first, job.second);
     } catch (const std::exception& e) {
       publishError(job.second, e.what());
     }
@@ -129,16 +153,28 @@ void RenderWorker::loop() {
     }
     glfwPostEmptyEvent();  // wakes the UI thread if it sleeps waiting for input
   }
+}
+
+void RenderWorker::drawJob(const RenderScene& scene, const RenderRequest& request) {
   {
-    std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());
-    raycaster_.reset();
-    for (auto& s : slots_) {
-      deleteSync(s->ready);
-      deleteSync(s->released);
-      s.reset();
-    }
+    std::unique_lock<gpu::DrawLock> gl;
+    if (turns_) gl = std::unique_lock<gpu::DrawLock>(*turns_);  // uploads
+    applyScene(scene);
   }
-  context_.release();
+  if (!raycaster_) throw std::runtime_error(status().error.empty() ? "no scan" : status().error);
+  const auto t0 = std::chrono::steady_clock::now();
+  // Full-step frames give up as soon as the UI wants another; coarse ones are always shown.
+  const bool coarse = request.coarse;
+  std::optional<gpu::Image> image =
+      gpu::renderInBands(*raycaster_, request.params, coarse ? kCoarseBandMs : kBandMs, bandCost_[coarse ? 1 : 0],
+                         [&] { return !coarse && superseded(); }, turns_);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (image) {
+    publish(std::move(*image), request, ms);
+  } else {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++status_.framesDropped;
+  }
 }
 
 bool RenderWorker::superseded() const {
@@ -181,30 +217,14 @@ void RenderWorker::applyScene(const RenderScene& scene) {
   applied_.features = features;
 }
 
-void RenderWorker::publish(const gpu::Image& image, const RenderRequest& request, double ms) {
-  int target = 0;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    while (target == shown_ || target == ready_) ++target;
-  }
-  Slot& s = *slots_[static_cast<std::size_t>(target)];
-  if (s.released) glClientWaitSync(s.released, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000ull);
-  {
-    std::lock_guard<gpu::DrawLock> gl(gpu::drawLock());
-    deleteSync(s.released);
-    s.texture.upload(image.width, image.height, image.rgba);
-    deleteSync(s.ready);
-    s.ready = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    glFlush();
-  }
+void RenderWorker::publish(gpu::Image image, const RenderRequest& request, double ms) {
   RenderedFrame f;
-  f.texture = s.texture.id();
   f.width = image.width;
   f.height = image.height;
   f.request = request;
   f.renderMs = ms;
   std::lock_guard<std::mutex> lock(mutex_);
-  ready_ = target;  // a ready frame not taken yet is replaced: its slot is free again
+  readyImage_ = std::move(image);  // a ready frame not taken yet is replaced
   readyFrame_ = std::move(f);
   ++status_.framesDrawn;
 }

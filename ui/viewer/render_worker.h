@@ -1,17 +1,24 @@
 // The raycast off the UI thread (issue 15, item 4): one worker thread owns the GL raycaster on its
-// own context (gpu/worker_context.h, shared with the window's), so the brick atlas, the LH and
-// feature-size textures and the shader compiles live and happen there. The UI thread submits what
-// it wants drawn (the scene: scan, transfer functions, aux volumes, atlas budget; and the frame's
-// parameters) once something changed; the newest submission replaces one not yet started. The
-// worker draws, reads back, uploads the image into one of three textures of the shared context
-// (fenced), and posts it; the UI shows the last finished frame. The UI never waits on the worker.
+// own context, so the brick atlas, the LH and feature-size textures and the shader compiles live
+// and happen there. The UI thread submits what it wants drawn (the scene: scan, transfer
+// functions, aux volumes, atlas budget; and the frame's parameters) once something changed; the
+// newest submission replaces one not yet started. The worker draws and reads the image back; the
+// UI uploads the newest finished image into its own texture and shows it. The UI never waits on
+// the worker.
 //
-// The frame is drawn in bands of rows of about kBandMs each (gpu/banded_render.h): a software
-// renderer (Mesa's llvmpipe) rasterizes the scenes of all the contexts of a screen in one queue,
-// so a UI frame waits for one band, not for a whole full-step image. Between bands the worker
-// looks for a newer request: a full-step frame is then stale and dropped at once (the camera
-// moved again, a TF changed); coarse frames (progressive refinement while the camera moves) are
-// always finished and shown.
+// The worker's context (RenderContextKind):
+// - on Mesa's llvmpipe, a headless EGL context of its own (gpu/egl_context.h), on a screen of its
+//   own. llvmpipe rasterizes the scenes of all the contexts of one screen in one queue, and is not
+//   safe with two threads drawing in contexts of one screen (gpu/draw_lock.h): on one screen the UI
+//   waited for the band being drawn, a shader compile or an upload. On its own screen the worker
+//   has its own rasterizer threads and takes no turns; the two share only the CPU.
+// - elsewhere (a GPU driver; or CTVDB_RENDER_CONTEXT=shared), a hidden GLFW window sharing the
+//   window's objects (gpu/worker_context.h); the two threads take turns at GL (gpu/draw_lock.h).
+//
+// The frame is drawn in bands of rows of about kBandMs each (gpu/banded_render.h). Between bands
+// the worker looks for a newer request: a full-step frame is then stale and dropped at once (the
+// camera moved again, a TF changed); coarse frames (progressive refinement while the camera moves)
+// are always finished and shown. Sharing a screen, a UI frame also waits for one band only.
 #pragma once
 #include <array>
 #include <atomic>
@@ -27,12 +34,16 @@
 #include "gpu/brick_atlas.h"
 #include "gpu/gl_raycaster.h"
 #include "gpu/glfw_context.h"
-#include "gpu/worker_context.h"
 #include "io/transfer_function_1d.h"
 #include "io/transfer_function_2d.h"
 #include "render/render_params.h"
 #include "ui/panel/atlas_budget.h"
+#include "ui/viewer/gl_texture.h"
 #include "ui/viewer/preprocessing.h"
+
+namespace ctvdb::gpu {
+class WorkerGlContext;
+}
 
 namespace ctvdb::viewer {
 
@@ -56,8 +67,12 @@ struct RenderRequest {
   std::uint64_t serial = 0;  // the caller's count
 };
 
+// Where the worker draws (see the top of this file).
+enum class RenderContextKind { OwnScreen, SharedWithWindow };
+const char* renderContextName(RenderContextKind kind);  // "own screen", "shared with the window"
+
 struct RenderedFrame {
-  unsigned texture = 0;  // a texture of the shared context, RGBA8, top row first
+  unsigned texture = 0;  // the UI context's texture, RGBA8, top row first
   int width = 0, height = 0;
   RenderRequest request;
   double renderMs = 0;   // the raycaster's draw and read-back on the worker
@@ -75,20 +90,23 @@ struct RendererStatus {
   gpu::AuxTextureInfo aux;
   std::string error;  // the last failure (a scan the GPU cannot take, a frame that failed)
   std::int64_t framesDrawn = 0, framesDropped = 0;
+  RenderContextKind context = RenderContextKind::SharedWithWindow;
 };
 
 class RenderWorker {
  public:
-  // On the main thread, with the window's context current (it stays current).
+  // On the main thread, with the window's context current (it stays current). Throws
+  // gpu::GlUnavailable when the worker can have no context.
   explicit RenderWorker(gpu::GlfwContext& window);
   ~RenderWorker();  // stops and joins the worker
   RenderWorker(const RenderWorker&) = delete;
   RenderWorker& operator=(const RenderWorker&) = delete;
 
   void submit(const RenderScene& scene, const RenderRequest& request);
-  // The newest finished frame not taken yet. The texture of the frame taken before stays valid
-  // until this returns a newer one (the UI thread's GL calls; its context must be current).
+  // The newest finished frame not taken yet, uploaded into the UI's texture (the UI thread, its
+  // context current). The texture shows the frame taken last.
   std::optional<RenderedFrame> takeFrame();
+  RenderContextKind contextKind() const { return kind_; }
   RendererStatus status() const;
   bool busy() const { return busy_.load(); }                 // a request pending or being drawn
   bool drawingFull() const { return drawingFull_.load(); }   // a full-step frame being drawn now
@@ -97,19 +115,24 @@ class RenderWorker {
   static constexpr double kBandMs = 12.0, kCoarseBandMs = 30.0;
 
  private:
-  struct Slot;
+  void run(gpu::WorkerGlContext* shared);
   void loop();
+  void drawJob(const RenderScene& scene, const RenderRequest& request);
   void applyScene(const RenderScene& scene);
   bool superseded() const;  // a newer request is pending
-  void publish(const gpu::Image& image, const RenderRequest& request, double ms);
+  void publish(gpu::Image image, const RenderRequest& request, double ms);
   void publishError(const RenderRequest& request, const std::string& error);
 
-  gpu::WorkerGlContext context_;
+  RenderContextKind kind_ = RenderContextKind::SharedWithWindow;
+  gpu::DrawLock* turns_ = nullptr;  // the turns at GL with the UI: on a shared screen only
+  std::unique_ptr<gpu::WorkerGlContext> shared_;  // the hidden window, when shared
   std::thread thread_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;
   std::optional<std::pair<RenderScene, RenderRequest>> pending_;
+  std::string contextError_;  // the worker could make no context (under mutex_)
+  bool started_ = false;      // the worker's context is current, or it failed (under mutex_)
   std::atomic<bool> busy_{false}, drawingFull_{false};
   RendererStatus status_;
 
@@ -120,10 +143,10 @@ class RenderWorker {
   // first band (its prior is often a coarse frame's view); a coarse one follows the last coarse one.
   std::array<gpu::BandCost, 2> bandCost_{gpu::BandCost{}, gpu::BandCost{2e-4, false}};
 
-  // The frames handed over: three textures, the one shown, the one ready, one to draw into.
-  std::array<std::unique_ptr<Slot>, 3> slots_;
-  int ready_ = -1, shown_ = -1;  // under mutex_
+  // The frame handed over: the newest finished image (under mutex_); the UI's texture.
+  std::optional<gpu::Image> readyImage_;
   std::optional<RenderedFrame> readyFrame_;
+  GlTexture shown_;
 };
 
 }  // namespace ctvdb::viewer
