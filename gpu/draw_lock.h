@@ -8,6 +8,10 @@
 // list being rewritten. CI saw the SIGSEGV in swrast_dri.so: the UI thread in ImGui's vertex
 // upload while the worker drew a band.
 //
+// The viewer on llvmpipe avoids it: its render thread draws in a headless EGL context, which Mesa
+// puts on a screen of its own (ui/viewer/render_worker.h); the lock is for contexts that share a
+// screen (a GPU driver's shared contexts, or CTVDB_RENDER_CONTEXT=shared).
+//
 // First come, first served: a thread that unlocks and locks again at once (the worker between
 // two bands) queues behind one already waiting (the UI's next frame). std::mutex promises no
 // order, and with it the worker kept the lock for many bands in a row (UI frames of 90-320 ms).
