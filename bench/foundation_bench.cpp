@@ -80,6 +80,25 @@ std::vector<float> denseCopy(const std::string& path, const sparse::ScanRequest&
   return out;
 }
 
+// The same ingest once more, after the first tree is freed: the allocator hands out the pages it
+// kept instead of fresh ones, which the kernel must zero on first touch (what a viewer opening
+// another scan or a worker running many scans sees). The peak is the process's over both.
+nlohmann::json ingestIntoReusedMemory(const IngestBenchArgs& a, std::int64_t baseline) {
+  const std::int64_t faults0 = minorPageFaults();
+  const double cpu0 = cpuSeconds();
+  const auto t0 = Clock::now();
+  const sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
+  const double seconds = secondsSince(t0);
+  nlohmann::json j;
+  j["seconds"] = seconds;
+  j["ingest_MB_per_s"] = v.denseBytes() / 1e6 / seconds;
+  j["ingest_cpu_seconds"] = cpuSeconds() - cpu0;
+  j["ingest_minor_page_faults"] = minorPageFaults() - faults0;
+  j["peak_rss_bytes"] = peakResidentBytes();
+  j["peak_over_tree"] = double(peakResidentBytes() - baseline) / double(v.memoryBytes());
+  return j;
+}
+
 }  // namespace
 
 void benchIngest(const IngestBenchArgs& a) {
@@ -91,7 +110,7 @@ void benchIngest(const IngestBenchArgs& a) {
   const std::int64_t faults0 = minorPageFaults();
   const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();
-  const sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
+  sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
   const double seconds = secondsSince(t0);
   const double cpu = cpuSeconds() - cpu0;
   const std::int64_t faults = minorPageFaults() - faults0;
@@ -117,6 +136,9 @@ void benchIngest(const IngestBenchArgs& a) {
   j["peak_rss_bytes"] = peak;
   j["peak_over_tree"] = double(peak - baseline) / double(v.memoryBytes());
   j["peak_over_raw_file"] = double(peak - baseline) / double(v.denseBytes());
+  v = sparse::Volume();  // freed: its pages stay with the allocator
+  j["reused"] = ingestIntoReusedMemory(a, baseline);
+  j["reused"]["ingest_MB_per_s_over_first"] = j["reused"]["ingest_MB_per_s"].get<double>() / j["ingest_MB_per_s"].get<double>();
   emit(j, a.json);
 }
 

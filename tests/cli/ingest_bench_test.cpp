@@ -1,4 +1,5 @@
-// `ctvdb bench ingest --json`: the figures it reports, and the allocator the executable runs on
+// `ctvdb bench ingest --json`: the figures it reports (the first ingest, and a second one into the
+// memory the first tree gave back), and the allocator the executable runs on
 // (jemalloc with transparent huge pages where the build found it, CMakeLists.txt; MALLOC_CONF in
 // the environment overrides ui/cli/main.cpp's setting).
 #include <gtest/gtest.h>
@@ -27,6 +28,13 @@ TEST(IngestBench, ReportsSpeedFaultsPeakAndTheAllocator) {
   EXPECT_GT(j["tree_bytes"].get<double>(), 0.0);
   EXPECT_GE(j["ingest_minor_page_faults"].get<double>(), 0.0);
   EXPECT_GE(j["peak_rss_bytes"].get<double>(), j["baseline_rss_bytes"].get<double>());
+  // The second ingest, into the memory the first one's tree gave back: the same scan.
+  const nlohmann::json& reused = j["reused"];
+  EXPECT_GT(reused["ingest_MB_per_s"].get<double>(), 0.0);
+  EXPECT_GE(reused["peak_rss_bytes"].get<double>(), j["peak_rss_bytes"].get<double>());
+  EXPECT_GT(reused["peak_over_tree"].get<double>(), 0.0);
+  EXPECT_NEAR(reused["ingest_MB_per_s_over_first"].get<double>(),
+              reused["ingest_MB_per_s"].get<double>() / j["ingest_MB_per_s"].get<double>(), 1e-9);
 #ifdef CTVDB_WITH_JEMALLOC
   EXPECT_EQ(j["allocator"], "jemalloc, thp always");
   EXPECT_EQ(ingestJson(scan, "MALLOC_CONF=thp:never")["allocator"], "jemalloc, thp never");
