@@ -197,7 +197,8 @@ TEST_F(ViewTools, FrameStatisticsWhileAFullStepImageIsComputed) {
 }
 
 // The other way, a GPU driver's: the render thread's hidden window shares the window's objects
-// and the two take turns at GL. The same frames come, and the same picture below the read-out line.
+// and the two take turns at GL (also where EGL is missing). The same frames come, and the same
+// picture below the read-out line.
 TEST_F(ViewTools, TheRenderThreadSharingTheWindowsContextDrawsTheSameImage) {
   TempDir own, shared;
   const std::string script = "ui wait-views\n";
@@ -205,8 +206,15 @@ TEST_F(ViewTools, TheRenderThreadSharingTheWindowsContextDrawsTheSameImage) {
   ::setenv("CTVDB_RENDER_CONTEXT", "shared", 1);
   const json b = run(shared, script);
   ::unsetenv("CTVDB_RENDER_CONTEXT");
+  // Where EGL has no vendor (glvnd finds none), the render thread falls back to sharing.
+  TempDir noEgl;
+  ::setenv("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl_vendor.json", 1);
+  const json c = run(noEgl, script);
+  ::unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
   EXPECT_EQ(a["render_worker"]["context"], "own screen");
   EXPECT_EQ(b["render_worker"]["context"], "shared with the window");
+  EXPECT_EQ(c["render_worker"]["context"], "shared with the window");
+  EXPECT_GE(c["render_worker"]["frames_drawn"].get<int>(), 1);
   EXPECT_TRUE(b["errors"].empty()) << b["errors"].dump();
   EXPECT_GE(b["render_worker"]["frames_drawn"].get<int>(), 1);
   const auto pa = ctvdb::io::readPng(own.file("shot.png")), pb = ctvdb::io::readPng(shared.file("shot.png"));

@@ -32,25 +32,24 @@ bool sharedAsked() {
 RenderWorker::RenderWorker(gpu::GlfwContext& window) {
   if (isLlvmpipe(window) && !sharedAsked()) {
     kind_ = RenderContextKind::OwnScreen;
-    thread_ = std::thread([this] { run(nullptr); });
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [&] { return started_; });
-    if (contextError_.empty()) return;
-    lock.unlock();
-    thread_.join();  // no EGL context of its own here: share the window's
+    if (start(nullptr)) return;  // else no EGL context of its own here: share the window's
   }
   kind_ = RenderContextKind::SharedWithWindow;
   turns_ = &gpu::drawLock();
   shared_ = std::make_unique<gpu::WorkerGlContext>(window);  // GLFW: on the main thread
-  contextError_.clear();
+  if (!start(shared_.get())) throw gpu::GlUnavailable(contextError_);
+}
+
+bool RenderWorker::start(gpu::WorkerGlContext* shared) {
   started_ = false;
-  thread_ = std::thread([this] { run(shared_.get()); });
+  contextError_.clear();
+  thread_ = std::thread([this, shared] { run(shared); });
   std::unique_lock<std::mutex> lock(mutex_);
   wake_.wait(lock, [&] { return started_; });
-  if (contextError_.empty()) return;
+  if (contextError_.empty()) return true;
   lock.unlock();
   thread_.join();
-  throw gpu::GlUnavailable(contextError_);
+  return false;
 }
 
 RenderWorker::~RenderWorker() {

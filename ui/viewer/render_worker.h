@@ -12,7 +12,7 @@
 //   safe with two threads drawing in contexts of one screen (gpu/draw_lock.h): on one screen the UI
 //   waited for the band being drawn, a shader compile or an upload. On its own screen the worker
 //   has its own rasterizer threads and takes no turns; the two share only the CPU.
-// - elsewhere (a GPU driver; or CTVDB_RENDER_CONTEXT=shared), a hidden GLFW window sharing the
+// - elsewhere (a GPU driver; no EGL; or CTVDB_RENDER_CONTEXT=shared), a hidden GLFW window sharing the
 //   window's objects (gpu/worker_context.h); the two threads take turns at GL (gpu/draw_lock.h).
 //
 // The frame is drawn in bands of rows of about kBandMs each (gpu/banded_render.h). Between bands
@@ -106,7 +106,6 @@ class RenderWorker {
   // The newest finished frame not taken yet, uploaded into the UI's texture (the UI thread, its
   // context current). The texture shows the frame taken last.
   std::optional<RenderedFrame> takeFrame();
-  RenderContextKind contextKind() const { return kind_; }
   RendererStatus status() const;
   bool busy() const { return busy_.load(); }                 // a request pending or being drawn
   bool drawingFull() const { return drawingFull_.load(); }   // a full-step frame being drawn now
@@ -115,6 +114,7 @@ class RenderWorker {
   static constexpr double kBandMs = 12.0, kCoarseBandMs = 30.0;
 
  private:
+  bool start(gpu::WorkerGlContext* shared);  // the worker started with its context (else joined)
   void run(gpu::WorkerGlContext* shared);
   void loop();
   void drawJob(const RenderScene& scene, const RenderRequest& request);
