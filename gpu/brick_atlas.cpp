@@ -451,9 +451,9 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
   const int stride = slotStride();
   const TexelFormat f = texelFormat(volume_.info().storage);
   const std::size_t perBrick = std::size_t(stride) * stride * stride * f.bytes;
-  // About 32 MB of staging a batch, the gradients' floats included.
-  const std::size_t gradientBytes = std::size_t(stride) * stride * stride * 4 * sizeof(float);
-  const std::size_t stagedBrick = perBrick + (gradients_ ? gradientBytes : 0);
+  // About 32 MB of staging a batch, the gradients' floats (RGBA a texel) included.
+  const std::size_t gradientBrick = std::size_t(stride) * stride * stride * 4;
+  const std::size_t stagedBrick = perBrick + (gradients_ ? gradientBrick * sizeof(float) : 0);
   const std::size_t batch = std::max<std::size_t>(1, (std::size_t(32) << 20) / stagedBrick);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::int64_t nextFree = 0;
@@ -471,7 +471,6 @@ void BrickAtlas::uploadBricks(const std::vector<std::int64_t>& missing) {
       using ValueT = typename TreeT::ValueType;
       std::vector<std::uint8_t> staging;
       std::vector<float> gradients;
-      const std::size_t gradientBrick = std::size_t(stride) * stride * stride * 4;
       for (std::size_t first = 0; first < bricks.size(); first += batch) {
         const std::vector<std::int64_t> part(bricks.begin() + first,
                                              bricks.begin() + std::min(bricks.size(), first + batch));
