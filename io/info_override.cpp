@@ -11,6 +11,7 @@ class InfoSource final : public SliceSource {
   const ScanInfo& info() const override { return info_; }
   const std::string& path() const override { return in_->path(); }
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override { in_->readSlices(z0, count, dst); }
+  bool seekable() const override { return in_->seekable(); }
 
  private:
   SliceSourcePtr in_;

@@ -23,6 +23,7 @@ class RawFileSource final : public SliceSource {
   }
   const ScanInfo& info() const override { return info_; }
   const std::string& path() const override { return path_; }
+  bool seekable() const override { return true; }  // fseeko to the slice
 
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
     const std::int64_t sliceBytes = info_.sliceBytes();

@@ -19,6 +19,9 @@ class SliceSource {
   // host's byte order. Callers ask for slices in increasing z order without gaps (streaming
   // sources may rely on it); z0 == 0 restarts. Throws InputError on truncated or corrupt data.
   virtual void readSlices(std::int64_t z0, std::int64_t count, void* dst) = 0;
+  // True where readSlices may go back to any z0 at no more cost than the next slices (a file read
+  // at an offset): a caller need not keep slices it will read again. Streams say false.
+  virtual bool seekable() const { return false; }
 };
 
 using SliceSourcePtr = std::unique_ptr<SliceSource>;

@@ -17,9 +17,13 @@ namespace {
 
 // Keeps the last few 8-slice slabs read, so that a window whose halo overlaps the previous
 // window does not read (or, for a compressed stream, inflate from the start) those slabs again.
+// A seekable source (a raw file) keeps none: it reads them again from the page cache, and the
+// budget keeps the memory (four slabs: 64 MB on 1024^2 uint16 slices, 256 MB on 2048^2).
 class SlabCacheSource : public io::SliceSource {
  public:
-  SlabCacheSource(io::SliceSourcePtr source, std::size_t keep) : source_(std::move(source)), keep_(keep) {}
+  SlabCacheSource(io::SliceSourcePtr source, std::size_t keep)
+      : source_(std::move(source)), keep_(source_->seekable() ? 0 : keep) {}
+  bool seekable() const override { return source_->seekable(); }
   const io::ScanInfo& info() const override { return source_->info(); }
   io::SliceSource& uncached() { return *source_; }
   const std::string& path() const override { return source_->path(); }
