@@ -83,19 +83,34 @@ std::vector<float> denseCopy(const std::string& path, const sparse::ScanRequest&
 // The same ingest once more, after the first tree is freed: the allocator hands out the pages it
 // kept instead of fresh ones, which the kernel must zero on first touch (what a viewer opening
 // another scan or a worker running many scans sees). The peak is the process's over both.
-nlohmann::json ingestIntoReusedMemory(const IngestBenchArgs& a, std::int64_t baseline) {
+// One timed load of the scan: its wall and CPU seconds and minor page faults.
+struct TimedIngest {
+  sparse::Volume volume;
+  double seconds = 0, cpu = 0;
+  std::int64_t faults = 0;
+};
+
+TimedIngest timedIngest(const IngestBenchArgs& a) {
   const std::int64_t faults0 = minorPageFaults();
   const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();
-  const sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
-  const double seconds = secondsSince(t0);
+  TimedIngest t;
+  t.volume = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
+  t.seconds = secondsSince(t0);
+  t.cpu = cpuSeconds() - cpu0;
+  t.faults = minorPageFaults() - faults0;
+  return t;
+}
+
+nlohmann::json ingestIntoReusedMemory(const IngestBenchArgs& a, std::int64_t baseline) {
+  const TimedIngest t = timedIngest(a);
   nlohmann::json j;
-  j["seconds"] = seconds;
-  j["ingest_MB_per_s"] = v.denseBytes() / 1e6 / seconds;
-  j["ingest_cpu_seconds"] = cpuSeconds() - cpu0;
-  j["ingest_minor_page_faults"] = minorPageFaults() - faults0;
+  j["seconds"] = t.seconds;
+  j["ingest_MB_per_s"] = t.volume.denseBytes() / 1e6 / t.seconds;
+  j["ingest_cpu_seconds"] = t.cpu;
+  j["ingest_minor_page_faults"] = t.faults;
   j["peak_rss_bytes"] = peakResidentBytes();
-  j["peak_over_tree"] = double(peakResidentBytes() - baseline) / double(v.memoryBytes());
+  j["peak_over_tree"] = double(peakResidentBytes() - baseline) / double(t.volume.memoryBytes());
   return j;
 }
 
@@ -107,13 +122,10 @@ void benchIngest(const IngestBenchArgs& a) {
   readThrough(a.scan.path, a.scan);
   const Timed read = readThrough(a.scan.path, a.scan);
   const std::int64_t baseline = currentResidentBytes();
-  const std::int64_t faults0 = minorPageFaults();
-  const double cpu0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  sparse::Volume v = sparse::loadScan(a.scan.path, sparse::loadOptions(a.scan));
-  const double seconds = secondsSince(t0);
-  const double cpu = cpuSeconds() - cpu0;
-  const std::int64_t faults = minorPageFaults() - faults0;
+  TimedIngest first = timedIngest(a);
+  sparse::Volume& v = first.volume;
+  const double seconds = first.seconds, cpu = first.cpu;
+  const std::int64_t faults = first.faults;
   const std::int64_t peak = peakResidentBytes();
   nlohmann::json j;
   j["scan"] = a.scan.path;
