@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <atomic>
 #include <stdexcept>
-#include <initializer_list>
 #include <vector>
 
+#include "sparse/block_labels.h"
 #include "sparse/block_table.h"
 #include "sparse/density_bins.h"
 #include "sparse/leaf_layout.h"
@@ -22,6 +22,12 @@ int FeatureSize::sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize) 
   const double t = (static_cast<double>(tag) - static_cast<double>(minSize)) * 254.0 /
                    static_cast<double>(maxSize - minSize + 1);
   return 1 + std::clamp(static_cast<int>(t), 0, 253);
+}
+
+std::int64_t FeatureSize::labelBytes() const {
+  std::int64_t bytes = 0;
+  for (const BlockLabels& l : local_) bytes += l.bytes();
+  return bytes;
 }
 
 namespace {
@@ -69,36 +75,23 @@ std::vector<std::array<int, 3>> neighbourOffsets(bool connectivity26, bool forwa
   return out;
 }
 
-// Per-region values of a block: most blocks are uniform (one region), so the first entry is
-// stored inline. Three vectors a block cost 27 million allocations on a sparse 4.6e9-voxel scan,
-// most of the feature-size time.
-template <typename T>
-class OneOrMore {
- public:
-  OneOrMore() = default;
-  OneOrMore(std::initializer_list<T> values) {
-    for (const T& v : values) push_back(v);
-  }
-  void push_back(const T& v) {
-    if (n_++ == 0) first_ = v;
-    else rest_.push_back(v);
-  }
-  T& operator[](std::size_t i) { return i == 0 ? first_ : rest_[i - 1]; }
-  const T& operator[](std::size_t i) const { return i == 0 ? first_ : rest_[i - 1]; }
-
- private:
-  T first_{};
-  std::vector<T> rest_;
-  std::size_t n_ = 0;
+// One region inside one block.
+struct LocalRegion {
+  std::uint32_t size = 0;          // voxels
+  std::uint8_t materialClass = 0;
+  std::uint8_t border = 0;         // reaches the edge of the scan
 };
 
-// One block's local regions (phase A).
+// One block's local regions (phase A). Most blocks are uniform (one region), so the first region
+// is stored inline and a block of several makes one allocation of the rest, of its exact size
+// (three growing vectors a block cost 27 million allocations on a sparse 4.6e9-voxel scan, most
+// of the feature-size time, and 136 bytes a block in memory where this is 40).
 struct BlockRegions {
   std::uint16_t count = 1;
-  std::unique_ptr<std::uint16_t[]> local;  // null: uniform
-  OneOrMore<std::uint8_t> materialClass;   // per local region
-  OneOrMore<std::uint32_t> size;
-  OneOrMore<std::uint8_t> border;
+  BlockLabels local;  // empty: uniform
+  LocalRegion first;
+  std::unique_ptr<LocalRegion[]> rest;
+  const LocalRegion& region(int l) const { return l == 0 ? first : rest[l - 1]; }
 };
 
 // The block grid of the scan, for the phases that need no voxels.
@@ -160,6 +153,7 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
   cancellableFor<std::int64_t>(bz0 * perLayer, bz1 * perLayer, 64, progress, [&](const auto& r) {
     std::uint8_t cls[512];
     std::uint16_t parent[512];
+    LocalRegion regions[512];
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
       const auto bc = table.coords(b);
       int w[3];
@@ -170,9 +164,8 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
       const auto& e = table.at(b);
       const std::uint8_t lo = classOf.classOfValue(stats.minValue[b]), hi = classOf.classOfValue(stats.maxValue[b]);
       if (!e.leaf || lo == hi) {  // the exact pre-discard: one class, one node
-        out.materialClass = {e.leaf ? lo : classOf(e.value)};
-        out.size = {static_cast<std::uint32_t>(w[0] * w[1] * w[2])};
-        out.border = {static_cast<std::uint8_t>(atBorder)};
+        out.first = {static_cast<std::uint32_t>(w[0] * w[1] * w[2]), e.leaf ? lo : classOf(e.value),
+                     static_cast<std::uint8_t>(atBorder)};
         continue;
       }
       const ValueT* data = e.leaf->buffer().data();
@@ -198,31 +191,35 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
           if (a != c) parent[std::max(a, c)] = std::min(a, c);
         }
       }
-      out.local.reset(new std::uint16_t[512]);
+      std::uint16_t label[512];
       std::uint16_t labelOfRoot[512];
       std::fill(labelOfRoot, labelOfRoot + 512, kOutside);
       std::uint16_t count = 0;
       for (int o = 0; o < 512; ++o) {
         if (parent[o] == kOutside) {
-          out.local[o] = 0;
+          label[o] = 0;
           continue;
         }
         const std::uint16_t root = find(static_cast<std::uint16_t>(o));
         if (labelOfRoot[root] == kOutside) {
-          labelOfRoot[root] = count++;
-          out.materialClass.push_back(cls[o]);
-          out.size.push_back(0);
-          out.border.push_back(0);
+          labelOfRoot[root] = count;
+          regions[count++] = LocalRegion{0, cls[o], 0};
         }
-        const std::uint16_t label = labelOfRoot[root];
-        out.local[o] = label;
-        out.size[label]++;
+        const std::uint16_t l = labelOfRoot[root];
+        label[o] = l;
+        regions[l].size++;
         const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
         const std::int64_t gx = bc[0] * 8 + x, gy = bc[1] * 8 + y, gz = bc[2] * 8 + z;
         if (gx == 0 || gy == 0 || gz == 0 || gx == dims[0] - 1 || gy == dims[1] - 1 || gz == dims[2] - 1)
-          out.border[label] = 1;
+          regions[l].border = 1;
       }
       out.count = count;
+      out.local = BlockLabels(label, count);
+      out.first = regions[0];
+      if (count > 1) {
+        out.rest.reset(new LocalRegion[count - 1]);
+        std::copy(regions + 1, regions + count, out.rest.get());
+      }
     }
   });
 }
@@ -315,7 +312,9 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
   // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
   const auto allOffsets = neighbourOffsets(connectivity26, false);
   auto nodeOf = [&](std::int64_t b, int o) { return fs.nodeOffset_[b] + (blocks[b].local ? blocks[b].local[o] : 0u); };
-  auto classAt = [&](std::int64_t b, int o) { return blocks[b].materialClass[blocks[b].local ? blocks[b].local[o] : 0]; };
+  auto classAt = [&](std::int64_t b, int o) {
+    return blocks[b].region(blocks[b].local ? static_cast<int>(blocks[b].local[o]) : 0).materialClass;
+  };
   const std::int64_t nBlocks = static_cast<std::int64_t>(blocks.size());
   cancellableFor<std::int64_t>(0, nBlocks, 64, progress, [&](const auto& r) {
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
@@ -326,7 +325,7 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
         if (!geometry.inside(n[0], n[1], n[2])) continue;
         const std::int64_t nbIndex = geometry.index(n[0], n[1], n[2]);
         if (!blocks[b].local && !blocks[nbIndex].local) {
-          if (blocks[b].materialClass[0] == blocks[nbIndex].materialClass[0])
+          if (blocks[b].first.materialClass == blocks[nbIndex].first.materialClass)
             uf.unite(fs.nodeOffset_[b], fs.nodeOffset_[nbIndex]);
           continue;
         }
@@ -380,9 +379,10 @@ void numberRegions(const UnionFind& uf, std::uint64_t nodes, std::vector<BlockRe
     const auto& br = blocks[b];
     for (std::uint16_t l = 0; l < br.count; ++l) {
       Region& reg = fs.regions_[fs.nodeRegion_[fs.nodeOffset_[b] + l]];
-      reg.size += br.size[l];
-      reg.materialClass = br.materialClass[l];
-      reg.touchesBorder = reg.touchesBorder || br.border[l];
+      const LocalRegion& local = br.region(l);
+      reg.size += local.size;
+      reg.materialClass = local.materialClass;
+      reg.touchesBorder = reg.touchesBorder || local.border;
     }
   }
   fs.local_.resize(blocks.size());

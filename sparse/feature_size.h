@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "io/progress.h"
+#include "sparse/block_labels.h"
 #include "sparse/leaf_layout.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/scan_chunks.h"
@@ -76,12 +77,14 @@ class FeatureSize {
   // 1 + floor((size - min) * 254 / (max - min + 1)) for tagged sizes. Index y * 256 + x.
   const std::vector<std::uint64_t>& histogram() const { return histogram_; }
   static int sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize);
+  // The memory of the blocks' voxel labels (the part that grows with the part's surface).
+  std::int64_t labelBytes() const;
 
   // Filled by computeFeatureSize.
   FeatureSizeOptions options_;
   std::array<std::int64_t, 3> dims_{}, blocks_{};
   std::vector<std::uint32_t> nodeOffset_;                  // per block: its first node
-  std::vector<std::unique_ptr<std::uint16_t[]>> local_;     // per block: node of each voxel, or null
+  std::vector<BlockLabels> local_;                          // per block: node of each voxel, or empty
   std::vector<std::uint32_t> nodeRegion_;                   // per node: its region
   std::vector<Region> regions_;
   std::vector<std::uint64_t> histogram_;
@@ -92,8 +95,8 @@ FeatureSize computeFeatureSize(const Volume& volume, const LeafStats& stats, con
 // The same, bit for bit, reading one chunk window at a time: the regions inside each block need
 // only the block's voxels, the merge across block (and chunk) faces is one union-find over the
 // blocks' regions with no voxels in memory, and the histogram is a second pass over the chunks.
-// The labels themselves (a 16-bit label per voxel of the blocks that hold two classes, a few
-// words per block) stay in memory.
+// The labels themselves (a label per voxel of the blocks that hold two classes, bit-packed at the
+// width of the block's region count: sparse/block_labels.h; a few words per block) stay in memory.
 FeatureSize computeFeatureSize(ScanChunks& chunks, const ChunkPlan& plan, const LeafStats& stats,
                                const FeatureSizeOptions& options, io::Interrupter* progress = nullptr);
 

@@ -198,6 +198,26 @@ INSTANTIATE_TEST_SUITE_P(Connectivity, FeatureSizeRandom,
                                   std::to_string(std::get<1>(test.param));
                          });
 
+// A plane between two materials through a scan: each block it cuts holds two regions, so its
+// labels take 1 bit a voxel (64 bytes), not 16; the uniform blocks hold none.
+TEST(FeatureSize, ABlockOfTwoRegionsKeepsOneBitAVoxel) {
+  Dense d = makeDense({32, 32, 32}, 30000);
+  for (std::int64_t z = 0; z < 32; ++z)
+    for (std::int64_t y = 0; y < 32; ++y)
+      for (std::int64_t x = 0; x < 32; ++x)
+        if (x < 13) d.at(x, y, z) = 1000;  // the plane x = 12.5 cuts the blocks of bx = 1
+  sparse::FeatureSizeOptions o;
+  o.thresholds = std::vector<double>{10000.0};
+  o.minSize = 1;
+  o.maxSize = 1 << 20;
+  const sparse::FeatureSize fs = compute(d, o);
+  EXPECT_EQ(fs.regions().size(), 2u);
+  EXPECT_EQ(fs.labelBytes(), 4 * 4 * 64);  // the 4 x 4 cut blocks, 64 bytes each
+  EXPECT_EQ(fs.regionOf(12, 5, 5), fs.regionOf(0, 0, 0));
+  EXPECT_EQ(fs.regionOf(13, 5, 5), fs.regionOf(31, 31, 31));
+  EXPECT_NE(fs.regionOf(12, 5, 5), fs.regionOf(13, 5, 5));
+}
+
 // Two voxels of class 0 that touch only diagonally, where the step crosses some block faces and
 // runs parallel to others (e.g. (11,7,11) and (10,8,11): blocks (1,0,1) and (1,1,1)). 26-connected
 // they are one region; 6-connected two.
