@@ -4,6 +4,7 @@
 
 #include "io/input_error.h"
 #include "io/open_scan.h"
+#include "sparse/freed_memory.h"
 #include "sparse/vdb_file.h"
 #include "sparse/volume_grid.h"
 
@@ -36,15 +37,20 @@ Volume loadScan(const std::string& path, const LoadOptions& options, io::Interru
 
 namespace {
 
-std::string planNote(const char* from, const ChunkPlan& plan, std::int64_t budgetBytes, std::int64_t haloLayers) {
-  char note[320];
+constexpr std::int64_t kOutOfCoreDecayMs = 1000;  // bench/RESULTS.md: 1 GB at 256 MB, 615 -> 516 MB, +7 % time
+
+std::string planNote(const char* from, const ChunkPlan& plan, std::int64_t budgetBytes, std::int64_t haloLayers,
+                     std::int64_t decayMs) {
+  char note[400];
   std::snprintf(note, sizeof(note),
                 "out of core (%s): %zu chunks of %lld block layers (%lld slices) and %lld of halo, about %.0f MB a "
                 "window, budget %.0f MB%s",
                 from, plan.chunks.size(), static_cast<long long>(plan.blockLayers),
                 static_cast<long long>(plan.blockLayers * 8), static_cast<long long>(haloLayers), plan.windowBytes / 1048576.0,
                 budgetBytes / 1048576.0, plan.fits ? "" : " (too small: one layer per chunk)");
-  return note;
+  std::string out = note;
+  if (decayMs >= 0) out += "; freed memory goes back to the system within " + std::to_string(decayMs) + " ms";
+  return out;
 }
 
 }  // namespace
@@ -71,7 +77,8 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
   if (chunks) {
     ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, haloLayers, chunks->openBytes());
     if (!plan.whole()) {
-      out.note = planNote(from, plan, budgetBytes, haloLayers);
+      // Each window is freed before the next: its pages should leave the peak, not stay cached.
+      out.note = planNote(from, plan, budgetBytes, haloLayers, returnFreedMemoryWithin(kOutOfCoreDecayMs));
       chunks->prepare(progress);  // a float scan's range, for --quantize and --nonfinite clamp
       out.chunks = std::move(chunks);
       out.plan = std::move(plan);

@@ -1,0 +1,17 @@
+// How soon the memory a chunked (out-of-core) job frees goes back to the system. Each window of
+// a chunked job is allocated and freed in turn; jemalloc (the allocator the ctvdb binary links,
+// CMakeLists.txt) keeps freed pages resident for 10 s by default, so a job's peak holds several
+// windows' worth of freed pages where the budget allows one (bench/RESULTS.md: 1 s gives 516 MB
+// instead of 615 MB on a 1 GB scan at 256 MB, for 7 % more time). In memory the default stays:
+// there the pages are reused (a second ingest runs at twice the speed of the first).
+#pragma once
+#include <cstdint>
+
+namespace ctvdb::sparse {
+
+// Sets jemalloc's dirty-page decay for every arena, present and future, to `milliseconds`, and
+// its muzzy decay to 0. Returns the dirty decay now in force (read back), or -1 where malloc is
+// not jemalloc (the Python module, the sanitizer builds): then it does nothing.
+std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds);
+
+}  // namespace ctvdb::sparse
