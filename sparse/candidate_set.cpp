@@ -14,31 +14,45 @@ namespace {
 using Voxel = std::array<std::int32_t, 3>;
 constexpr std::int64_t kReach = 4;  // voxels a measurement reads around its seed's box
 
-// The seeds (each candidate's voxels in its labelling), gathered per block in parallel and
-// concatenated in block order.
+constexpr std::int64_t kSeedBlocksAtOnce = 1 << 14;  // blocks gathered in parallel before their merge
+
+// The seeds (each candidate's voxels in its labelling), in block order. Each seed is reserved at
+// its region's size (exact: the seed is the region), and the blocks are gathered in parallel a
+// fixed run of blocks at a time, each run appended in block order before the next: the voxels in
+// flight are one run's, not the scan's.
 std::vector<std::vector<Voxel>> gatherSeeds(const FeatureSize& labels, const std::vector<std::int32_t>& candidateOf) {
   const auto& nb = labels.blocks();
   const auto& dims = labels.dims();
   const std::int64_t nBlocks = nb[0] * nb[1] * nb[2];
-  std::vector<std::vector<std::pair<std::int32_t, Voxel>>> perBlock(static_cast<std::size_t>(nBlocks));
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nBlocks, 256), [&](const auto& r) {
-    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
-      if (labels.blockIsUniform(b) && candidateOf[labels.regionOfBlock(b)] < 0) continue;
-      const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
-      for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z)
-        for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8); ++y)
-          for (std::int64_t x = bx * 8; x < std::min(dims[0], bx * 8 + 8); ++x) {
-            const std::int32_t c = candidateOf[labels.regionOf(x, y, z)];
-            if (c >= 0) perBlock[b].push_back({c, {std::int32_t(x), std::int32_t(y), std::int32_t(z)}});
-          }
-    }
-  });
   std::vector<std::vector<Voxel>> seeds;
   std::int32_t count = 0;
   for (std::int32_t c : candidateOf) count = std::max(count, c + 1);
   seeds.resize(static_cast<std::size_t>(count));
-  for (const auto& block : perBlock)
-    for (const auto& [c, v] : block) seeds[c].push_back(v);
+  for (std::size_t r = 0; r < candidateOf.size(); ++r)
+    if (candidateOf[r] >= 0) seeds[candidateOf[r]].reserve(static_cast<std::size_t>(labels.regions()[r].size));
+  std::vector<std::vector<std::pair<std::int32_t, Voxel>>> perBlock(
+      static_cast<std::size_t>(std::min(nBlocks, kSeedBlocksAtOnce)));
+  for (std::int64_t run = 0; run < nBlocks; run += kSeedBlocksAtOnce) {
+    const std::int64_t runEnd = std::min(nBlocks, run + kSeedBlocksAtOnce);
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(run, runEnd, 256), [&](const auto& r) {
+      for (std::int64_t b = r.begin(); b != r.end(); ++b) {
+        auto& found = perBlock[static_cast<std::size_t>(b - run)];
+        if (labels.blockIsUniform(b) && candidateOf[labels.regionOfBlock(b)] < 0) continue;
+        const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
+        for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z)
+          for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8); ++y)
+            for (std::int64_t x = bx * 8; x < std::min(dims[0], bx * 8 + 8); ++x) {
+              const std::int32_t c = candidateOf[labels.regionOf(x, y, z)];
+              if (c >= 0) found.push_back({c, {std::int32_t(x), std::int32_t(y), std::int32_t(z)}});
+            }
+      }
+    });
+    for (std::int64_t b = run; b < runEnd; ++b) {
+      auto& found = perBlock[static_cast<std::size_t>(b - run)];
+      for (const auto& [c, v] : found) seeds[c].push_back(v);
+      found = {};
+    }
+  }
   return seeds;
 }
 

@@ -188,6 +188,7 @@ std::vector<Voxel> growBelow(const CandidateWindow& w, const std::vector<Voxel>&
   std::vector<std::uint8_t> taken(w.values.size(), 0);
   std::deque<std::int64_t> queue{start};
   taken[start] = 1;
+  std::size_t takenCount = 1;
   while (!queue.empty()) {
     const std::int64_t i = queue.front();
     queue.pop_front();
@@ -203,9 +204,11 @@ std::vector<Voxel> growBelow(const CandidateWindow& w, const std::vector<Voxel>&
           const bool grows = w.role[q] == VoxelRole::Own || w.role[q] == VoxelRole::Material;
           if (taken[q] || distSeed[q] > 1 || !grows || !(w.values[q] < threshold[q])) continue;
           taken[q] = 1;
+          ++takenCount;
           queue.push_back(q);
         }
   }
+  out.reserve(takenCount);
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(taken.size()); ++i)
     if (taken[i])
       out.push_back({static_cast<std::int32_t>(w.origin[0] + i % sx), static_cast<std::int32_t>(w.origin[1] + (i / sx) % sy),

@@ -94,18 +94,19 @@ CandidateSet poreCandidates(const FeatureSize& labels, CandidateKind kind, const
   return set;
 }
 
-// A measured candidate as a pore, before the scan-wide gas level is known.
-Pore poreOf(const MeasuredCandidate& m, const VolumeInfo& info) {
-  const CandidateMeasure& c = m.measure;
+// A measured candidate as a pore, before the scan-wide gas level is known. Its voxel list moves
+// into the pore (a copy would hold every pore's voxels twice).
+Pore poreOf(MeasuredCandidate& m, const VolumeInfo& info) {
+  CandidateMeasure& c = m.measure;
   const auto& scan = info.scan;
   Pore p;
   p.region = m.region;
-  p.voxelList = c.voxels;
-  p.voxels = static_cast<std::int64_t>(c.voxels.size());
+  p.voxelList = std::move(c.voxels);
+  p.voxels = static_cast<std::int64_t>(p.voxelList.size());
   std::int64_t sum[3] = {0, 0, 0};  // integer index sums: exact for any pore in any scan
   p.bboxMin = {scan.dims[0], scan.dims[1], scan.dims[2]};
   p.bboxMax = {-1, -1, -1};
-  for (const auto& v : c.voxels)
+  for (const auto& v : p.voxelList)
     for (int a = 0; a < 3; ++a) {
       sum[a] += v[a];
       p.bboxMin[a] = std::min<std::int64_t>(p.bboxMin[a], v[a]);
@@ -247,7 +248,7 @@ std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const Fea
   }
   std::vector<Pore> pores;
   std::vector<const MeasuredCandidate*> kept;
-  for (const auto& m : measured) {
+  for (auto& m : measured) {
     if (!m.measure.present || !(m.measure.significance >= options.minSignificance)) continue;
     pores.push_back(poreOf(m, header.info()));
     pores.back().id = static_cast<int>(pores.size());
