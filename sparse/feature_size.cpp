@@ -24,6 +24,16 @@ int FeatureSize::sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize) 
   return 1 + std::clamp(static_cast<int>(t), 0, 253);
 }
 
+bool FeatureSize::blockTag(std::int64_t b, float* out) const {
+  const std::size_t first = nodeOffset_[b];
+  const std::size_t last = static_cast<std::size_t>(b) + 1 < nodeOffset_.size() ? nodeOffset_[b + 1] : nodeRegion_.size();
+  const float t = tag(nodeRegion_[first]);
+  for (std::size_t node = first + 1; node < last; ++node)
+    if (tag(nodeRegion_[node]) != t) return false;
+  *out = t;
+  return true;
+}
+
 std::int64_t FeatureSize::labelBytes() const {
   std::int64_t bytes = 0;
   for (const BlockLabels& l : local_) bytes += l.bytes();

@@ -65,6 +65,9 @@ class FeatureSize {
   // The region of every voxel of block b is regionOfBlock(b) when the block is uniform.
   bool blockIsUniform(std::int64_t b) const { return !local_[b]; }
   std::uint32_t regionOfBlock(std::int64_t b) const { return nodeRegion_[nodeOffset_[b]]; }
+  // Whether every voxel of block b has one tag (a uniform block, or one whose regions share a tag,
+  // as the too-big air and the too-big part on either side of the surface), and that tag.
+  bool blockTag(std::int64_t b, float* tag) const;
   // 0 untagged, the size in voxels, or kTooBig.
   float tag(std::uint32_t region) const {
     const std::int64_t s = regions_[region].size;

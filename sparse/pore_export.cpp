@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <unordered_map>
 #include <sys/stat.h>
 
 #include "io/atomic_file.h"
@@ -19,52 +18,65 @@ namespace ctvdb::sparse {
 namespace {
 
 // Builds a grid block by block: uniform(b, &value) says whether block b is one value (a tile, or
-// nothing when it equals the background); otherwise voxel(x, y, z) gives each value.
+// nothing when it equals the background); otherwise voxel(x, y, z) gives each value. The block
+// rows (along x) are built in parallel, each keeping only its leaves and tiles, and added in order.
 template <typename GridT, typename UniformFn, typename VoxelFn>
 typename GridT::Ptr buildGrid(const FeatureSize& fs, typename GridT::ValueType background, UniformFn uniform, VoxelFn voxel) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const auto& nb = fs.blocks();
   const auto& dims = fs.dims();
-  const std::int64_t n = nb[0] * nb[1] * nb[2];
-  std::vector<std::unique_ptr<LeafT>> leaves(static_cast<std::size_t>(n));
-  std::vector<std::int8_t> tile(static_cast<std::size_t>(n), 0);
-  std::vector<ValueT> tileValue(static_cast<std::size_t>(n), background);
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& r) {
-    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
-      const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
-      const bool full = (bx + 1) * 8 <= dims[0] && (by + 1) * 8 <= dims[1] && (bz + 1) * 8 <= dims[2];
-      ValueT u{};
-      if (uniform(b, &u) && (full || u == background)) {
-        if (!(u == background)) {
-          tile[b] = 1;
-          tileValue[b] = u;
+  struct Row {
+    std::vector<std::unique_ptr<LeafT>> leaves;
+    std::vector<std::pair<openvdb::Coord, ValueT>> tiles;
+  };
+  std::vector<Row> rows(static_cast<std::size_t>(nb[2] * nb[1]));
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb[2] * nb[1], 1), [&](const auto& r) {
+    for (std::int64_t row = r.begin(); row != r.end(); ++row) {  // a row of blocks along x
+      const std::int64_t by = row % nb[1], bz = row / nb[1];
+      Row found;
+      for (std::int64_t bx = 0; bx < nb[0]; ++bx) {
+        const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
+        const openvdb::Coord origin(int(bx * 8), int(by * 8), int(bz * 8));
+        const bool full = (bx + 1) * 8 <= dims[0] && (by + 1) * 8 <= dims[1] && (bz + 1) * 8 <= dims[2];
+        ValueT u{};
+        if (uniform(b, &u) && (full || u == background)) {
+          if (!(u == background)) found.tiles.push_back({origin, u});
+          continue;
         }
-        continue;
-      }
-      auto leaf = std::make_unique<LeafT>(openvdb::Coord(int(bx * 8), int(by * 8), int(bz * 8)), background, false);
-      bool any = false;
-      for (std::int64_t x = bx * 8; x < std::min(dims[0], bx * 8 + 8); ++x)
-        for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8); ++y)
-          for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z) {
-            const ValueT v = voxel(x, y, z);
-            if (!(v == background)) {
-              leaf->setValueOn(openvdb::Coord(int(x), int(y), int(z)), v);
-              any = true;
+        auto leaf = std::make_unique<LeafT>(origin, background, false);
+        bool any = false;
+        for (std::int64_t x = bx * 8; x < std::min(dims[0], bx * 8 + 8); ++x)
+          for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8); ++y)
+            for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z) {
+              const ValueT v = voxel(x, y, z);
+              if (!(v == background)) {
+                leaf->setValueOn(openvdb::Coord(int(x), int(y), int(z)), v);
+                any = true;
+              }
             }
-          }
-      if (any) leaves[b] = std::move(leaf);
+        if (any) found.leaves.push_back(std::move(leaf));
+      }
+      rows[static_cast<std::size_t>(row)] = std::move(found);
     }
   });
   auto grid = GridT::create(background);
   auto acc = grid->getAccessor();
-  for (std::int64_t b = 0; b < n; ++b) {
-    if (leaves[b]) acc.addLeaf(leaves[b].release());
-    else if (tile[b]) {
-      const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
-      acc.addTile(1, openvdb::Coord(int(bx * 8), int(by * 8), int(bz * 8)), tileValue[b], true);
-    }
+  for (Row& row : rows) {
+    for (auto& leaf : row.leaves) acc.addLeaf(leaf.release());
+    for (const auto& [origin, value] : row.tiles) acc.addTile(1, origin, value, true);
+    row = {};
   }
+  return grid;
+}
+
+// The pore_id grid: each pore's own voxels (below its local threshold) carry its id; a pore's
+// voxels are its own, so they are set straight into the tree, one leaf for each block they touch.
+openvdb::FloatGrid::Ptr poreIdGrid(const std::vector<Pore>& pores) {
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  auto acc = grid->getAccessor();
+  for (const auto& p : pores)
+    for (const auto& v : p.voxelList) acc.setValueOn(openvdb::Coord(v[0], v[1], v[2]), static_cast<float>(p.id));
   return grid;
 }
 
@@ -89,25 +101,11 @@ void addMetadata(openvdb::GridBase& grid, const Volume& volume, const PoreSettin
 void writePoresVdb(const Volume& volume, const FeatureSize& fs, const std::vector<Pore>& pores,
                    const PoreSettings& settings, const std::string& path, io::Interrupter* progress) {
   initializeGrids();
-  // Each pore's own voxels (below its local threshold) carry its id, block by block.
-  const auto& nb = fs.blocks();
-  std::unordered_map<std::int64_t, std::vector<std::pair<int, float>>> idsOfBlock;
-  for (const auto& p : pores)
-    for (const auto& v : p.voxelList) {
-      const std::int64_t b = ((std::int64_t(v[2]) >> 3) * nb[1] + (v[1] >> 3)) * nb[0] + (v[0] >> 3);
-      idsOfBlock[b].push_back({((v[0] & 7) << 6) | ((v[1] & 7) << 3) | (v[2] & 7), static_cast<float>(p.id)});
-    }
-  auto poreId = buildGrid<openvdb::FloatGrid>(
-      fs, 0.0f, [&](std::int64_t b, float* v) { return idsOfBlock.count(b) == 0 && (*v = 0.0f, true); },
-      [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-        const std::int64_t b = ((z >> 3) * nb[1] + (y >> 3)) * nb[0] + (x >> 3);
-        const int o = int(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
-        for (const auto& [offset, id] : idsOfBlock.at(b))
-          if (offset == o) return id;
-        return 0.0f;
-      });
+  auto poreId = poreIdGrid(pores);
+  // A block whose regions share one tag (most of the part's surface: too-big air against too-big
+  // material) is a tile, not a leaf of equal values.
   auto featureSize = buildGrid<openvdb::FloatGrid>(
-      fs, 0.0f, [&](std::int64_t b, float* v) { return fs.blockIsUniform(b) && (*v = fs.tag(fs.regionOfBlock(b)), true); },
+      fs, 0.0f, [&](std::int64_t b, float* v) { return fs.blockTag(b, v); },
       [&](std::int64_t x, std::int64_t y, std::int64_t z) { return fs.featureSize(x, y, z); });
   auto mask = openvdb::BoolGrid::create(false);
   mask->tree().topologyUnion(poreId->tree());

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
 
 #include "io/memory_source.h"
 #include "io/phantom.h"
@@ -19,8 +21,10 @@
 #include "sparse/ingest.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/pore_defaults.h"
+#include "sparse/pore_export.h"
 #include "sparse/pore_validation.h"
 #include "sparse/scan_cache.h"
+#include "tests/test_support.h"
 
 using namespace ctvdb;
 
@@ -315,4 +319,54 @@ TEST(PoreDefaults, GivenThresholdSetsTheLocalIsoFractionNotTheCandidates) {
   EXPECT_NEAR(derived.pores.isoFraction, 0.5, 1e-12);
   sparse::setPoreThreshold(moved, A - (M - A));  // below the air: clamped, never a negative fraction
   EXPECT_NEAR(moved.pores.isoFraction, 0.02, 1e-12);
+}
+
+// The .vdb for other tools: feature_size holds every voxel's tag, with a leaf only for the blocks
+// whose voxels differ (the part's surface, too-big air against too-big material, is tiles), and
+// pore_id each pore's id at exactly its voxels.
+TEST(PoreExport, GridsHoldEveryTagAndIdWithLeavesOnlyWhereTagsDiffer) {
+  const Dims n = {48, 40, 40};
+  const auto voxels = render(n, {3.5, 3.5, 3.5}, {43.5, 35.5, 35.5}, {{{35.2, 10.4, 10.1}, 3.0}, {{10.3, 28.8, 28.6}, 2.5}}, true);
+  io::ScanInfo info;
+  info.dims = n;
+  info.type = io::VoxelType::UInt16;
+  io::MemorySource<std::uint16_t> source(info, voxels);
+  const sparse::Volume volume = sparse::ingest(source);
+  const Result r = findPores(n, voxels);
+  ASSERT_EQ(r.pores.size(), 2u);
+  test::TempDir tmp;
+  sparse::writePoresVdb(volume, r.fs, r.pores, sparse::PoreSettings{}, tmp.file("p.vdb"));
+
+  openvdb::io::File file(tmp.file("p.vdb"));
+  file.open();
+  const auto tags = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("feature_size"));
+  const auto ids = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("pore_id"));
+  ASSERT_TRUE(tags && ids);
+  auto tagAt = tags->getConstAccessor();
+  std::int64_t mixedBlocks = 0, surfaceBlocks = 0;
+  for (std::int64_t bz = 0; bz < 5; ++bz)
+    for (std::int64_t by = 0; by < 5; ++by)
+      for (std::int64_t bx = 0; bx < 6; ++bx) {
+        bool differ = false;
+        const float first = r.fs.featureSize(bx * 8, by * 8, bz * 8);
+        for (std::int64_t z = bz * 8; z < bz * 8 + 8; ++z)
+          for (std::int64_t y = by * 8; y < by * 8 + 8; ++y)
+            for (std::int64_t x = bx * 8; x < bx * 8 + 8; ++x) {
+              const float t = r.fs.featureSize(x, y, z);
+              ASSERT_EQ(tagAt.getValue(openvdb::Coord(int(x), int(y), int(z))), t) << x << " " << y << " " << z;
+              differ = differ || t != first;
+            }
+        const std::int64_t b = (bz * 5 + by) * 6 + bx;
+        mixedBlocks += differ;
+        surfaceBlocks += !differ && !r.fs.blockIsUniform(b);
+      }
+  EXPECT_EQ(static_cast<std::int64_t>(tags->tree().leafCount()), mixedBlocks);
+  EXPECT_GT(surfaceBlocks, 0);  // blocks of two regions that are tiles
+  std::int64_t poreVoxels = 0;
+  auto idAt = ids->getConstAccessor();
+  for (const auto& p : r.pores) {
+    poreVoxels += p.voxels;
+    for (const auto& v : p.voxelList) EXPECT_EQ(idAt.getValue(openvdb::Coord(v[0], v[1], v[2])), float(p.id));
+  }
+  EXPECT_EQ(static_cast<std::int64_t>(ids->activeVoxelCount()), poreVoxels);
 }
