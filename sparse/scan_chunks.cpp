@@ -27,6 +27,12 @@ class MemoryChunks : public ScanChunks {
   const Volume& header() const override { return volume_; }
   Volume window(std::int64_t, std::int64_t) override { return volume_; }
   bool inMemory() const override { return true; }
+  void releaseVoxels() override {
+    auto header = std::make_shared<Volume::Impl>();
+    header->grid = volume_.impl().grid->copyGridWithNewTree();
+    header->info = volume_.info();
+    volume_ = Volume(header);
+  }
 
  private:
   Volume volume_;

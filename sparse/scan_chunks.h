@@ -65,6 +65,11 @@ class ScanChunks {
   // The memory this source keeps while it is open, whatever the window: a .vdb's topology (the
   // master tree of out-of-core leaves) and the mapped pages a read touches between releases.
   virtual std::int64_t openBytes() const { return 0; }
+  // The job is done with the voxels: the source lets go of them, so that what comes after (the
+  // exports) does not sit on top of the tree. A scan in memory drops its reference to the tree,
+  // which is freed where nothing else holds that Volume; header() keeps the info, the transform
+  // and the grid's type, with no voxels. No window() after this.
+  virtual void releaseVoxels() {}
 };
 
 std::unique_ptr<ScanChunks> memoryChunks(const Volume& volume);

@@ -27,6 +27,7 @@
 #include "sparse/scan_cache.h"
 #include "sparse/slab_pipeline.h"
 #include "sparse/vdb_file.h"
+#include "sparse/volume_grid.h"
 #include "tests/test_support.h"
 
 using namespace ctvdb;
@@ -366,4 +367,21 @@ TEST(Chunked, VdbFileChunksWindowsAreLoadedAndRestartFromTheTop) {
   const std::int64_t budget = 13 * 12 * 11 * (sparse::scanBytesPerBlock() + 2 * sparse::windowBytesPerBlock(info));
   EXPECT_GT(sparse::planChunks(info, budget, 1, file->openBytes()).chunks.size(),
             sparse::planChunks(info, budget, 1, 0).chunks.size());
+}
+
+// A job done with the voxels lets go of the tree: the header keeps the scan's info, transform and
+// grid type with no leaves, and a Volume held elsewhere keeps its voxels.
+TEST(Chunked, MemoryChunksReleaseTheirVoxelsAndKeepTheHeader) {
+  const sparse::Volume volume = phantomVolume();
+  const auto chunks = sparse::memoryChunks(volume);
+  ASSERT_GT(chunks->header().leafCount(), 0);
+  chunks->releaseVoxels();
+  const sparse::Volume& header = chunks->header();
+  EXPECT_EQ(header.leafCount(), 0);
+  EXPECT_EQ(header.tileBlockCount(), 0);
+  EXPECT_EQ(header.scan().dims, volume.scan().dims);
+  EXPECT_EQ(header.info().storage, volume.info().storage);
+  EXPECT_EQ(header.impl().grid->type(), volume.impl().grid->type());
+  EXPECT_EQ(header.impl().grid->transform(), volume.impl().grid->transform());
+  EXPECT_GT(volume.leafCount(), 0);  // the caller's Volume is untouched
 }

@@ -61,6 +61,7 @@ void runPores(const PoreArgs& a) {
                s.features.thresholds[0], 100.0 * s.pores.detectionIsoFraction, 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
                static_cast<long long>(s.features.maxSize), a.connectivity);
   sparse::PoreSearch search = sparse::searchPores(*scan.chunks, scan.plan, analysis.stats, s, &progress);
+  scan.chunks->releaseVoxels();  // the exports need the pores and labels, not the scan's tree
   std::fprintf(stderr, "%s\n", search.describe().c_str());
   if (std::getenv("CTVDB_TIMING"))
     for (const auto& [name, seconds] : search.stageSeconds) std::fprintf(stderr, "  %s: %.2f s\n", name.c_str(), seconds);
