@@ -36,6 +36,23 @@ std::vector<std::uint8_t> outsideBlocks(const FeatureSize& fs, const std::vector
   return kind;
 }
 
+// Calls fn(bx, by, bz) for the blocks at Chebyshev distance exactly R from block c (the shell of
+// the cube of side 2R + 1), each once, in z, y, x order: the shell's 6R^2 + 2 blocks, not the cube's.
+template <typename Fn>
+void forEachBlockOnRing(const std::int64_t (&c)[3], std::int64_t R, Fn fn) {
+  for (std::int64_t bz = c[2] - R; bz <= c[2] + R; ++bz) {
+    const bool zFace = std::abs(bz - c[2]) == R;
+    for (std::int64_t by = c[1] - R; by <= c[1] + R; ++by) {
+      if (zFace || std::abs(by - c[1]) == R) {
+        for (std::int64_t bx = c[0] - R; bx <= c[0] + R; ++bx) fn(bx, by, bz);
+      } else {
+        fn(c[0] - R, by, bz);
+        if (R > 0) fn(c[0] + R, by, bz);
+      }
+    }
+  }
+}
+
 // Distance in world units from c (index space) to the nearest outside voxel, searching rings
 // of blocks outward until no nearer voxel can remain.
 double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>& outsideRegion,
@@ -54,27 +71,26 @@ double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>&
   const std::int64_t maxR = std::max({nb[0], nb[1], nb[2]});
   double best2 = best;
   for (std::int64_t R = 0; R <= maxR; ++R) {
-    for (std::int64_t bz = cb[2] - R; bz <= cb[2] + R; ++bz)
-      for (std::int64_t by = cb[1] - R; by <= cb[1] + R; ++by)
-        for (std::int64_t bx = cb[0] - R; bx <= cb[0] + R; ++bx) {
-          if (std::max({std::abs(bx - cb[0]), std::abs(by - cb[1]), std::abs(bz - cb[2])}) != R) continue;
-          if (bx < 0 || by < 0 || bz < 0 || bx >= nb[0] || by >= nb[1] || bz >= nb[2]) continue;
-          const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
-          if (!kind[b]) continue;
-          const std::int64_t lo[3] = {bx * 8, by * 8, bz * 8};
-          const std::int64_t hi[3] = {std::min(dims[0], lo[0] + 8) - 1, std::min(dims[1], lo[1] + 8) - 1,
-                                      std::min(dims[2], lo[2] + 8) - 1};
-          if (kind[b] == 1) {  // the nearest point of the block's voxel centres
-            const double p[3] = {std::clamp(c[0], double(lo[0]), double(hi[0])), std::clamp(c[1], double(lo[1]), double(hi[1])),
-                                 std::clamp(c[2], double(lo[2]), double(hi[2]))};
-            best2 = std::min(best2, dist2(std::round(p[0]), std::round(p[1]), std::round(p[2])));
-            continue;
-          }
-          for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-              for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-                if (outsideRegion[fs.regionOf(x, y, z)]) best2 = std::min(best2, dist2(double(x), double(y), double(z)));
-        }
+    forEachBlockOnRing(cb, R, [&](std::int64_t bx, std::int64_t by, std::int64_t bz) {
+      if (bx < 0 || by < 0 || bz < 0 || bx >= nb[0] || by >= nb[1] || bz >= nb[2]) return;
+      const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
+      if (!kind[b]) return;
+      const std::int64_t lo[3] = {bx * 8, by * 8, bz * 8};
+      const std::int64_t hi[3] = {std::min(dims[0], lo[0] + 8) - 1, std::min(dims[1], lo[1] + 8) - 1,
+                                  std::min(dims[2], lo[2] + 8) - 1};
+      // The nearest point of the box of the block's voxel centres: no voxel of it is nearer.
+      const double p[3] = {std::clamp(c[0], double(lo[0]), double(hi[0])), std::clamp(c[1], double(lo[1]), double(hi[1])),
+                           std::clamp(c[2], double(lo[2]), double(hi[2]))};
+      if (kind[b] == 1) {  // all outside air: the voxel centre nearest to that point
+        best2 = std::min(best2, dist2(std::round(p[0]), std::round(p[1]), std::round(p[2])));
+        return;
+      }
+      if (dist2(p[0], p[1], p[2]) >= best2) return;  // no voxel of this block can be nearer
+      for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+            if (outsideRegion[fs.regionOf(x, y, z)]) best2 = std::min(best2, dist2(double(x), double(y), double(z)));
+    });
     best = std::sqrt(best2);
     if (best <= static_cast<double>(R) * 8.0 * minSpacing) break;
   }
