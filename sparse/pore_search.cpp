@@ -54,10 +54,13 @@ PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
   const double A = settings.levels.peaks[0], M = settings.levels.peaks[settings.levels.mainMaterial];
   lowerOptions.thresholds = {A + kPocketLevel * (M - A)};
   lowerOptions.histogram = false;
-  const FeatureSize lower = computeFeatureSize(chunks, plan, stats, lowerOptions, progress);
-  stage("feature size, lower threshold");
-  std::vector<Pore> candidates = findPores(chunks, plan, out.features, options, progress, &lower);
-  stage("candidates");
+  std::vector<Pore> candidates;
+  {  // the lower labelling serves the pockets only: freed before the null labels the scan again
+    const FeatureSize lower = computeFeatureSize(chunks, plan, stats, lowerOptions, progress);
+    stage("feature size, lower threshold");
+    candidates = findPores(chunks, plan, out.features, options, progress, &lower);
+    stage("candidates");
+  }
   out.candidates = static_cast<std::int64_t>(candidates.size());
   out.null = measureNull(chunks, plan, stats, settings, out.features, options, progress);
   stage("null");
