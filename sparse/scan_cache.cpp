@@ -1,4 +1,5 @@
 #include "sparse/scan_cache.h"
+#include "sparse/volume_grid.h"
 
 #include <xxhash.h>
 
@@ -234,6 +235,17 @@ ScanAnalysis analyzeScan(const Volume& volume, const ScanCache& cache, io::Inter
   return a;
 }
 
+namespace {
+
+// The leaf statistics streamed at ingest are in the analysis now (computed from them, or read from
+// the cache): the scan's own copy would sit beside the analysis for the rest of the job (96 MB on
+// an 8 GB scan). A later computeLeafStats of that Volume computes them from the tree instead.
+void dropStreamedStats(ScanChunks& chunks) {
+  if (chunks.inMemory()) chunks.header().impl().streamedStats.reset();
+}
+
+}  // namespace
+
 ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCache& cache, io::Interrupter* progress) {
   const Volume& header = chunks.header();
   ScanAnalysis a;
@@ -253,12 +265,14 @@ ScanAnalysis analyzeScan(ScanChunks& chunks, const ChunkPlan& plan, const ScanCa
   if (auto cached = cache.load(header)) {
     cached->levelsStored =
         storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
+    dropStreamedStats(chunks);
     return *cached;
   }
   a.stats = computeLeafStats(chunks, plan, progress);
   a.histograms = computeHistograms(chunks, plan, a.stats.gradientMax, progress);
   a.cachePath = cache.store(header, a);
   a.levelsStored = storeLevels(header, cache, progress, [&](io::Interrupter* p) { return buildLodLevel(chunks, plan, p); });
+  dropStreamedStats(chunks);
   return a;
 }
 
