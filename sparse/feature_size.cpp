@@ -36,7 +36,7 @@ bool FeatureSize::blockTag(std::int64_t b, float* out) const {
 
 std::int64_t FeatureSize::labelBytes() const {
   std::int64_t bytes = 0;
-  for (const BlockLabels& l : local_) bytes += l.bytes();
+  for (const BlockLabels& l : mixedLabels_) bytes += l.bytes();
   return bytes;
 }
 
@@ -252,7 +252,7 @@ void featureHistogram(const BlockTable<TreeT>& table, std::int64_t bz0, std::int
       int w[3];
       for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::min<std::int64_t>(8, dims[a] - bc[a] * 8));
       const auto& e = table.at(b);
-      if (!e.leaf && !fs.local_[b]) {  // a tile or the background: one value, one region
+      if (!e.leaf && fs.blockIsUniform(b)) {  // a tile or the background: one value, one region
         const int sb = FeatureSize::sizeBin(fs.tag(fs.nodeRegion_[fs.nodeOffset_[b]]), options.minSize, options.maxSize);
         h[static_cast<std::size_t>(sb) * 256 + dbin(e.value)] += static_cast<std::uint64_t>(w[0] * w[1] * w[2]);
         continue;
@@ -261,7 +261,7 @@ void featureHistogram(const BlockTable<TreeT>& table, std::int64_t bz0, std::int
         for (int y = 0; y < w[1]; ++y)
           for (int z = 0; z < w[2]; ++z) {
             const int o = (x << 6) | (y << 3) | z;
-            const std::uint32_t region = fs.nodeRegion_[fs.nodeOffset_[b] + (fs.local_[b] ? fs.local_[b][o] : 0u)];
+            const std::uint32_t region = fs.nodeRegion_[fs.nodeOf(b, o)];
             const int sb = FeatureSize::sizeBin(fs.tag(region), options.minSize, options.maxSize);
             const ValueT v = e.leaf ? e.leaf->buffer().data()[o] : e.value;
             h[static_cast<std::size_t>(sb) * 256 + dbin(v)]++;
@@ -395,8 +395,16 @@ void numberRegions(const UnionFind& uf, std::uint64_t nodes, std::vector<BlockRe
       reg.touchesBorder = reg.touchesBorder || local.border;
     }
   }
-  fs.local_.resize(blocks.size());
-  for (std::size_t b = 0; b < blocks.size(); ++b) fs.local_[b] = std::move(blocks[b].local);
+  // Only the blocks of several regions keep labels: 4 bytes a block and 16 a block of several, not
+  // 16 a block (128 MB a labelling on an 8 GB scan).
+  fs.labelIndex_.assign(blocks.size(), FeatureSize::kUniformBlock);
+  fs.mixedLabels_.reserve(static_cast<std::size_t>(
+      std::count_if(blocks.begin(), blocks.end(), [](const BlockRegions& br) { return bool(br.local); })));
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    if (blocks[b].local) {
+      fs.labelIndex_[b] = static_cast<std::uint32_t>(fs.mixedLabels_.size());
+      fs.mixedLabels_.push_back(std::move(blocks[b].local));
+    }
   blocks.clear();
 }
 

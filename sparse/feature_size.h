@@ -57,13 +57,17 @@ class FeatureSize {
   std::uint32_t regionOf(std::int64_t i, std::int64_t j, std::int64_t k) const {
     assert(i >= 0 && j >= 0 && k >= 0 && i < dims_[0] && j < dims_[1] && k < dims_[2]);
     const std::int64_t b = (blockOf(k) * blocks_[1] + blockOf(j)) * blocks_[0] + blockOf(i);
-    const auto& local = local_[b];
-    const std::uint32_t node = nodeOffset_[b] + (local ? local[leafOffset(inBlock(i), inBlock(j), inBlock(k))] : 0u);
+    return nodeRegion_[nodeOf(b, leafOffset(inBlock(i), inBlock(j), inBlock(k)))];
+  }
+  // The union-find node of voxel o (leafOffset) of block b.
+  std::uint32_t nodeOf(std::int64_t b, int o) const {
+    const std::uint32_t labels = labelIndex_[b];
+    const std::uint32_t node = nodeOffset_[b] + (labels == kUniformBlock ? 0u : mixedLabels_[labels][o]);
     assert(node < nodeRegion_.size());
-    return nodeRegion_[node];
+    return node;
   }
   // The region of every voxel of block b is regionOfBlock(b) when the block is uniform.
-  bool blockIsUniform(std::int64_t b) const { return !local_[b]; }
+  bool blockIsUniform(std::int64_t b) const { return labelIndex_[b] == kUniformBlock; }
   std::uint32_t regionOfBlock(std::int64_t b) const { return nodeRegion_[nodeOffset_[b]]; }
   // Whether every voxel of block b has one tag (a uniform block, or one whose regions share a tag,
   // as the too-big air and the too-big part on either side of the surface), and that tag.
@@ -87,7 +91,9 @@ class FeatureSize {
   FeatureSizeOptions options_;
   std::array<std::int64_t, 3> dims_{}, blocks_{};
   std::vector<std::uint32_t> nodeOffset_;                  // per block: its first node
-  std::vector<BlockLabels> local_;                          // per block: node of each voxel, or empty
+  static constexpr std::uint32_t kUniformBlock = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> labelIndex_;                   // per block: its labels in mixedLabels_, or kUniformBlock
+  std::vector<BlockLabels> mixedLabels_;                    // per block of several regions: its voxels' nodes
   std::vector<std::uint32_t> nodeRegion_;                   // per node: its region
   std::vector<Region> regions_;
   std::vector<std::uint64_t> histogram_;
