@@ -2,6 +2,7 @@
 // (a tile or the background). Algorithms that walk the scan block by block, and need a block's
 // neighbours, use it instead of tree lookups. 16 bytes a block: 128 MB for a 2048^2 x 1000 scan.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cstdint>
@@ -49,9 +50,31 @@ class BlockTable {
     });
   }
 
+  // Only block layers [bz0, bz1) (clamped to the scan), read by accessor probes: what a pass over
+  // a z band needs, at 16 bytes a block of the band instead of the scan. Indices stay the scan's;
+  // at() of a block outside the band is an error.
+  BlockTable(const TreeT& tree, const std::array<std::int64_t, 3>& dims, std::int64_t bz0, std::int64_t bz1) : dims_(dims) {
+    for (int a = 0; a < 3; ++a) blocks_[a] = (dims[a] + 7) / 8;
+    bz0 = std::clamp<std::int64_t>(bz0, 0, blocks_[2]);
+    bz1 = std::clamp<std::int64_t>(bz1, bz0, blocks_[2]);
+    first_ = bz0 * blocks_[0] * blocks_[1];
+    entries_.resize(static_cast<std::size_t>((bz1 - bz0) * blocks_[0] * blocks_[1]));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(bz0 * blocks_[1], bz1 * blocks_[1]), [&](const auto& r) {
+      openvdb::tree::ValueAccessor<const TreeT> acc(tree);
+      for (std::int64_t row = r.begin(); row != r.end(); ++row) {  // a row of blocks along x
+        const std::int64_t by = row % blocks_[1], bz = row / blocks_[1];
+        for (std::int64_t bx = 0; bx < blocks_[0]; ++bx) {
+          const openvdb::Coord origin(int(bx * 8), int(by * 8), int(bz * 8));
+          const LeafT* leaf = acc.probeConstLeaf(origin);
+          entries_[index(bx, by, bz) - first_] = Entry{leaf, leaf ? tree.background() : acc.getValue(origin)};
+        }
+      }
+    });
+  }
+
   const std::array<std::int64_t, 3>& blocks() const { return blocks_; }
   const std::array<std::int64_t, 3>& dims() const { return dims_; }
-  std::int64_t size() const { return static_cast<std::int64_t>(entries_.size()); }
+  std::int64_t size() const { return blocks_[0] * blocks_[1] * blocks_[2]; }  // the scan's blocks
   bool inside(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
     return bx >= 0 && by >= 0 && bz >= 0 && bx < blocks_[0] && by < blocks_[1] && bz < blocks_[2];
   }
@@ -59,10 +82,10 @@ class BlockTable {
     assert(inside(bx, by, bz));
     return (bz * blocks_[1] + by) * blocks_[0] + bx;
   }
-  const Entry& at(std::int64_t bx, std::int64_t by, std::int64_t bz) const { return entries_[index(bx, by, bz)]; }
+  const Entry& at(std::int64_t bx, std::int64_t by, std::int64_t bz) const { return at(index(bx, by, bz)); }
   const Entry& at(std::int64_t i) const {
-    assert(i >= 0 && i < size());
-    return entries_[i];
+    assert(i >= first_ && i - first_ < static_cast<std::int64_t>(entries_.size()));
+    return entries_[static_cast<std::size_t>(i - first_)];
   }
   std::array<std::int64_t, 3> coords(std::int64_t i) const {
     return {i % blocks_[0], (i / blocks_[0]) % blocks_[1], i / (blocks_[0] * blocks_[1])};
@@ -88,12 +111,13 @@ class BlockTable {
                                 std::min<std::int64_t>(blocks_[2] - 1, blockOf(box.max().z()))};
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (std::int64_t x = lo[0]; x <= hi[0]; ++x) f(entries_[index(x, y, z)]);
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x) f(entries_[index(x, y, z) - first_]);
   }
 
   std::array<std::int64_t, 3> dims_;
   std::array<std::int64_t, 3> blocks_;
   std::vector<Entry> entries_;
+  std::int64_t first_ = 0;  // the scan's index of entries_[0]
 };
 
 }  // namespace ctvdb::sparse

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "sparse/block_table.h"
 #include "sparse/volume_grid.h"
@@ -13,6 +15,7 @@ namespace {
 
 using Voxel = std::array<std::int32_t, 3>;
 constexpr std::int64_t kReach = 4;  // voxels a measurement reads around its seed's box
+constexpr std::int64_t kMeasureBandLayers = 16;  // block layers of candidates measured with one block table
 
 constexpr std::int64_t kSeedBlocksAtOnce = 1 << 14;  // blocks gathered in parallel before their merge
 
@@ -128,13 +131,15 @@ class RoleOf {
   const std::vector<std::uint8_t>& outside_;
 };
 
+// Measures the candidates `which`, whose boxes lie in block layers [bz0, bz1) of the grid.
 template <typename GridT>
-void measureInWindow(const GridT& grid, const VolumeInfo& info, const CandidateSet& set, const RoleOf& roles,
-                     const CandidateLevels& base, const NoiseModel& noise, const std::vector<std::vector<Voxel>>& seeds,
-                     const std::vector<std::size_t>& which, std::vector<MeasuredCandidate>& out) {
+void measureInWindow(const GridT& grid, std::int64_t bz0, std::int64_t bz1, const VolumeInfo& info,
+                     const CandidateSet& set, const RoleOf& roles, const CandidateLevels& base, const NoiseModel& noise,
+                     const std::vector<std::vector<Voxel>>& seeds, const std::vector<std::size_t>& which,
+                     std::vector<MeasuredCandidate>& out) {
   using TreeT = typename GridT::TreeType;
   const auto& dims = info.scan.dims;
-  const BlockTable<TreeT> table(grid.tree(), dims);
+  const BlockTable<TreeT> table(grid.tree(), dims, bz0, bz1);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, which.size(), 1), [&](const auto& r) {
     for (std::size_t wi = r.begin(); wi != r.end(); ++wi) {
       const std::size_t c = which[wi];
@@ -215,8 +220,9 @@ std::vector<MeasuredCandidate> measureCandidates(ScanChunks& chunks, const Chunk
   const std::int64_t chunkCount = static_cast<std::int64_t>(plan.chunks.size());
   std::vector<std::vector<std::size_t>> ofChunk(static_cast<std::size_t>(chunkCount));
   std::vector<std::int64_t> topOfChunk(static_cast<std::size_t>(chunkCount), 0);
+  std::vector<Box> boxes(seeds.size());
   for (std::size_t c = 0; c < seeds.size(); ++c) {
-    const Box box = measuredBox(seeds[c], dims);
+    const Box box = boxes[c] = measuredBox(seeds[c], dims);
     std::int64_t k = 0;
     while (k + 1 < chunkCount && plan.chunks[k + 1][0] * 8 <= box.lo[2]) ++k;
     ofChunk[k].push_back(c);
@@ -226,9 +232,20 @@ std::vector<MeasuredCandidate> measureCandidates(ScanChunks& chunks, const Chunk
   for (std::int64_t k = 0; k < chunkCount; ++k) {
     if (!ofChunk[k].empty()) {
       const Volume window = chunks.window(plan.chunks[k][0] * 8, std::max(plan.chunks[k][1] * 8, topOfChunk[k]));
-      visitGrid(window, [&](const auto& grid) {
-        measureInWindow(grid, info, set, roles, levels, noise, seeds, ofChunk[k], out);
-      });
+      // In bands of block layers by the boxes' lowest slice, each with a block table of only the
+      // layers its boxes reach: in memory the window is the whole scan (128 MB of table at 8 GB).
+      std::map<std::int64_t, std::vector<std::size_t>> bands;
+      for (std::size_t c : ofChunk[k]) bands[boxes[c].lo[2] / (8 * kMeasureBandLayers)].push_back(c);
+      for (const auto& [band, which] : bands) {
+        std::int64_t bz0 = std::numeric_limits<std::int64_t>::max(), bz1 = 0;
+        for (std::size_t c : which) {
+          bz0 = std::min(bz0, boxes[c].lo[2] / 8);
+          bz1 = std::max(bz1, boxes[c].hi[2] / 8 + 1);
+        }
+        visitGrid(window, [&](const auto& grid) {
+          measureInWindow(grid, bz0, bz1, info, set, roles, levels, noise, seeds, which, out);
+        });
+      }
     }
     if (progress && progress->wasInterrupted(io::percentOf(k + 1, chunkCount))) throw io::Cancelled();
   }

@@ -14,6 +14,7 @@
 
 #include "io/input_error.h"
 #include "io/phantom.h"
+#include "sparse/block_table.h"
 #include "sparse/feature_size.h"
 #include "sparse/histogram.h"
 #include "sparse/histogram_csv.h"
@@ -384,4 +385,27 @@ TEST(Chunked, MemoryChunksReleaseTheirVoxelsAndKeepTheHeader) {
   EXPECT_EQ(header.impl().grid->type(), volume.impl().grid->type());
   EXPECT_EQ(header.impl().grid->transform(), volume.impl().grid->transform());
   EXPECT_GT(volume.leafCount(), 0);  // the caller's Volume is untouched
+}
+
+// A block table of a band of block layers holds the same entries there as the whole scan's.
+TEST(Chunked, BlockTableOfABandEqualsTheWholeTableThere) {
+  const sparse::Volume volume = phantomVolume();
+  sparse::visitGrid(volume, [&](const auto& grid) {
+    using TreeT = typename std::decay_t<decltype(grid)>::TreeType;
+    const auto& dims = volume.scan().dims;
+    const sparse::BlockTable<TreeT> whole(grid.tree(), dims);
+    for (const auto& band : {std::array<std::int64_t, 2>{0, 3}, {5, 9}, {11, 13}, {12, 40}}) {
+      const sparse::BlockTable<TreeT> part(grid.tree(), dims, band[0], band[1]);
+      EXPECT_EQ(part.size(), whole.size());
+      const std::int64_t perLayer = whole.blocks()[0] * whole.blocks()[1];
+      const std::int64_t last = std::min(band[1], whole.blocks()[2]);
+      std::int64_t leaves = 0;
+      for (std::int64_t b = band[0] * perLayer; b < last * perLayer; ++b) {
+        ASSERT_EQ(part.at(b).leaf, whole.at(b).leaf) << b;
+        ASSERT_EQ(part.at(b).value, whole.at(b).value) << b;
+        leaves += part.at(b).leaf != nullptr;
+      }
+      EXPECT_GT(leaves, 0);
+    }
+  });
 }
