@@ -92,17 +92,25 @@ struct LocalRegion {
   std::uint8_t border = 0;         // reaches the edge of the scan
 };
 
-// One block's local regions (phase A). Most blocks are uniform (one region), so the first region
-// is stored inline and a block of several makes one allocation of the rest, of its exact size
-// (three growing vectors a block cost 27 million allocations on a sparse 4.6e9-voxel scan, most
-// of the feature-size time, and 136 bytes a block in memory where this is 40).
+// One block's local regions (phase A), kept for every block of the scan while its labelling is
+// built, so 24 bytes: the first region inline (most blocks are uniform, one region) and, for a
+// block of several, one allocation of the rest, of its exact size (three growing vectors a block
+// cost 27 million allocations on a sparse 4.6e9-voxel scan, most of the feature-size time, and
+// 136 bytes a block).
 struct BlockRegions {
-  std::uint16_t count = 1;
   BlockLabels local;  // empty: uniform
-  LocalRegion first;
   std::unique_ptr<LocalRegion[]> rest;
-  const LocalRegion& region(int l) const { return l == 0 ? first : rest[l - 1]; }
+  std::uint32_t firstSize = 0;
+  std::uint8_t firstClass = 0, firstBorder = 0;
+  std::uint16_t count = 1;
+  LocalRegion region(int l) const { return l == 0 ? LocalRegion{firstSize, firstClass, firstBorder} : rest[l - 1]; }
+  void setFirst(const LocalRegion& r) {
+    firstSize = r.size;
+    firstClass = r.materialClass;
+    firstBorder = r.border;
+  }
 };
+static_assert(sizeof(BlockRegions) == 24, "a block's regions while a labelling is built");
 
 // The block grid of the scan, for the phases that need no voxels.
 struct BlockGeometry {
@@ -174,8 +182,8 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
       const auto& e = table.at(b);
       const std::uint8_t lo = classOf.classOfValue(stats.minValue[b]), hi = classOf.classOfValue(stats.maxValue[b]);
       if (!e.leaf || lo == hi) {  // the exact pre-discard: one class, one node
-        out.first = {static_cast<std::uint32_t>(w[0] * w[1] * w[2]), e.leaf ? lo : classOf(e.value),
-                     static_cast<std::uint8_t>(atBorder)};
+        out.setFirst({static_cast<std::uint32_t>(w[0] * w[1] * w[2]), e.leaf ? lo : classOf(e.value),
+                      static_cast<std::uint8_t>(atBorder)});
         continue;
       }
       const ValueT* data = e.leaf->buffer().data();
@@ -225,7 +233,7 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
       }
       out.count = count;
       out.local = BlockLabels(label, count);
-      out.first = regions[0];
+      out.setFirst(regions[0]);
       if (count > 1) {
         out.rest.reset(new LocalRegion[count - 1]);
         std::copy(regions + 1, regions + count, out.rest.get());
@@ -335,7 +343,7 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
         if (!geometry.inside(n[0], n[1], n[2])) continue;
         const std::int64_t nbIndex = geometry.index(n[0], n[1], n[2]);
         if (!blocks[b].local && !blocks[nbIndex].local) {
-          if (blocks[b].first.materialClass == blocks[nbIndex].first.materialClass)
+          if (blocks[b].firstClass == blocks[nbIndex].firstClass)
             uf.unite(fs.nodeOffset_[b], fs.nodeOffset_[nbIndex]);
           continue;
         }
@@ -389,7 +397,7 @@ void numberRegions(const UnionFind& uf, std::uint64_t nodes, std::vector<BlockRe
     const auto& br = blocks[b];
     for (std::uint16_t l = 0; l < br.count; ++l) {
       Region& reg = fs.regions_[fs.nodeRegion_[fs.nodeOffset_[b] + l]];
-      const LocalRegion& local = br.region(l);
+      const LocalRegion local = br.region(l);
       reg.size += local.size;
       reg.materialClass = local.materialClass;
       reg.touchesBorder = reg.touchesBorder || local.border;
