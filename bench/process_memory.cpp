@@ -1,5 +1,7 @@
 #include "bench/process_memory.h"
 
+#include "sparse/freed_memory.h"
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -7,7 +9,6 @@
 #include <cstring>
 #include <algorithm>
 
-#include <dlfcn.h>
 #include <sys/resource.h>
 
 namespace ctvdb::bench {
@@ -44,9 +45,7 @@ std::int64_t minorPageFaults() {
 }
 
 std::string allocatorInUse() {
-  // jemalloc's mallctl, looked up where malloc is: present only when jemalloc is linked.
-  using Mallctl = int (*)(const char*, void*, std::size_t*, void*, std::size_t);
-  const auto mallctl = reinterpret_cast<Mallctl>(::dlsym(RTLD_DEFAULT, "mallctl"));
+  const sparse::Mallctl mallctl = sparse::jemallocMallctl();
   if (!mallctl) return "not jemalloc";
   const char* thp = nullptr;
   std::size_t size = sizeof(thp);

@@ -131,12 +131,12 @@ class RoleOf {
   const std::vector<std::uint8_t>& outside_;
 };
 
-// Measures the candidates `which`, whose boxes lie in block layers [bz0, bz1) of the grid.
+// Measures the candidates `which`, whose boxes (measuredBox) lie in block layers [bz0, bz1) of the grid.
 template <typename GridT>
 void measureInWindow(const GridT& grid, std::int64_t bz0, std::int64_t bz1, const VolumeInfo& info,
                      const CandidateSet& set, const RoleOf& roles, const CandidateLevels& base, const NoiseModel& noise,
-                     const std::vector<std::vector<Voxel>>& seeds, const std::vector<std::size_t>& which,
-                     std::vector<MeasuredCandidate>& out) {
+                     const std::vector<std::vector<Voxel>>& seeds, const std::vector<Box>& boxes,
+                     const std::vector<std::size_t>& which, std::vector<MeasuredCandidate>& out) {
   using TreeT = typename GridT::TreeType;
   const auto& dims = info.scan.dims;
   const BlockTable<TreeT> table(grid.tree(), dims, bz0, bz1);
@@ -151,7 +151,7 @@ void measureInWindow(const GridT& grid, std::int64_t bz0, std::int64_t bz1, cons
       m.region = set.regions[c];
       m.seedVoxels = static_cast<std::int64_t>(seed.size());
       m.firstVoxel = firstVoxelKey(seed, set.labels->blocks());
-      const Box box = measuredBox(seed, dims);
+      const Box& box = boxes[c];
       CandidateWindow w;
       w.origin = box.lo;
       for (int a = 0; a < 3; ++a) w.size[a] = box.hi[a] - box.lo[a] + 1;
@@ -243,7 +243,7 @@ std::vector<MeasuredCandidate> measureCandidates(ScanChunks& chunks, const Chunk
           bz1 = std::max(bz1, boxes[c].hi[2] / 8 + 1);
         }
         visitGrid(window, [&](const auto& grid) {
-          measureInWindow(grid, bz0, bz1, info, set, roles, levels, noise, seeds, which, out);
+          measureInWindow(grid, bz0, bz1, info, set, roles, levels, noise, seeds, boxes, which, out);
         });
       }
     }

@@ -9,12 +9,10 @@
 #include <dlfcn.h>
 
 namespace ctvdb::sparse {
+
+Mallctl jemallocMallctl() { return reinterpret_cast<Mallctl>(::dlsym(RTLD_DEFAULT, "mallctl")); }
+
 namespace {
-
-using Mallctl = int (*)(const char*, void*, std::size_t*, void*, std::size_t);
-
-// jemalloc's mallctl, looked up where malloc is: present only where jemalloc is linked.
-Mallctl findMallctl() { return reinterpret_cast<Mallctl>(::dlsym(RTLD_DEFAULT, "mallctl")); }
 
 void writeDecay(Mallctl mallctl, const std::string& name, ssize_t ms) {
   mallctl(name.c_str(), nullptr, nullptr, &ms, sizeof(ms));
@@ -23,7 +21,7 @@ void writeDecay(Mallctl mallctl, const std::string& name, ssize_t ms) {
 }  // namespace
 
 std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds) {
-  const Mallctl mallctl = findMallctl();
+  const Mallctl mallctl = jemallocMallctl();
   if (!mallctl) return -1;
   const ssize_t dirty = static_cast<ssize_t>(milliseconds);
   // The arenas made from now on, then each one there is (arena.<i>.dirty_decay_ms takes no

@@ -5,9 +5,15 @@
 // instead of 615 MB on a 1 GB scan at 256 MB, for 7 % more time). In memory the default stays:
 // there the pages are reused (a second ingest runs at twice the speed of the first).
 #pragma once
+#include <cstddef>
 #include <cstdint>
 
 namespace ctvdb::sparse {
+
+// jemalloc's mallctl, looked up where malloc is: present where jemalloc is linked (the ctvdb
+// binary), null elsewhere (the Python module, the sanitizer builds).
+using Mallctl = int (*)(const char*, void*, std::size_t*, void*, std::size_t);
+Mallctl jemallocMallctl();
 
 // Sets jemalloc's dirty-page decay for every arena, present and future, to `milliseconds`, and
 // its muzzy decay to 0. Returns the dirty decay now in force (read back), or -1 where malloc is
