@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "sparse/block_selection.h"
 #include "sparse/block_table.h"
 #include "sparse/volume_grid.h"
 
@@ -204,6 +205,50 @@ std::vector<std::uint8_t> outsideRegions(const FeatureSize& labels) {
   return outside;
 }
 
+namespace {
+
+// The candidates in windows: in memory one, the whole scan; else groups of candidates in z
+// order of their boxes' lowest slice, each group's window holding only its boxes' blocks
+// (BlockSelection), as many as the plan's window allows, read once.
+struct MeasureGroup {
+  std::vector<std::size_t> which;
+  std::int64_t z0 = 0, z1 = 0;  // slices
+};
+
+std::int64_t boxBlocks(const Box& b) {
+  std::int64_t n = 1;
+  for (int a = 0; a < 3; ++a) n *= (b.hi[a] >> 3) - (b.lo[a] >> 3) + 1;
+  return n;
+}
+
+std::vector<MeasureGroup> measureGroups(const ScanChunks& chunks, const ChunkPlan& plan, const std::vector<Box>& boxes) {
+  const VolumeInfo& info = chunks.header().info();
+  std::vector<std::size_t> order(boxes.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return boxes[a].lo[2] < boxes[b].lo[2]; });
+  std::vector<MeasureGroup> groups;
+  if (chunks.inMemory()) {
+    if (!order.empty()) groups.push_back({std::move(order), 0, info.scan.dims[2]});
+    return groups;
+  }
+  // A bound on the group's blocks: the sum of its boxes' (boxes overlap, so fewer are read).
+  const std::int64_t limit = std::max<std::int64_t>(1, plan.windowBytes / windowBytesPerBlock(info));
+  std::int64_t blocks = 0;
+  for (std::size_t c : order) {
+    const std::int64_t n = boxBlocks(boxes[c]);
+    if (groups.empty() || blocks + n > limit) {
+      groups.push_back({{}, boxes[c].lo[2], 0});
+      blocks = 0;
+    }
+    groups.back().which.push_back(c);
+    groups.back().z1 = std::max(groups.back().z1, boxes[c].hi[2] + 1);
+    blocks += n;
+  }
+  return groups;
+}
+
+}  // namespace
+
 std::vector<MeasuredCandidate> measureCandidates(ScanChunks& chunks, const ChunkPlan& plan, const CandidateSet& set,
                                                  const CandidateLevels& levels, const NoiseModel& noise,
                                                  io::Interrupter* progress) {
@@ -214,40 +259,39 @@ std::vector<MeasuredCandidate> measureCandidates(ScanChunks& chunks, const Chunk
   std::vector<MeasuredCandidate> out(set.regions.size());
   const std::vector<std::uint8_t> outside = outsideRegions(*set.pores);
   const RoleOf roles(set, outside);
-  // Each candidate goes to the chunk holding its box's lowest slice; that chunk's window reaches
-  // up to the highest slice any of its candidates reads.
   const auto& dims = labels.dims();
-  const std::int64_t chunkCount = static_cast<std::int64_t>(plan.chunks.size());
-  std::vector<std::vector<std::size_t>> ofChunk(static_cast<std::size_t>(chunkCount));
-  std::vector<std::int64_t> topOfChunk(static_cast<std::size_t>(chunkCount), 0);
   std::vector<Box> boxes(seeds.size());
-  for (std::size_t c = 0; c < seeds.size(); ++c) {
-    const Box box = boxes[c] = measuredBox(seeds[c], dims);
-    std::int64_t k = 0;
-    while (k + 1 < chunkCount && plan.chunks[k + 1][0] * 8 <= box.lo[2]) ++k;
-    ofChunk[k].push_back(c);
-    topOfChunk[k] = std::max(topOfChunk[k], box.hi[2] + 1);
-  }
+  for (std::size_t c = 0; c < seeds.size(); ++c) boxes[c] = measuredBox(seeds[c], dims);
   const VolumeInfo& info = chunks.header().info();
-  for (std::int64_t k = 0; k < chunkCount; ++k) {
-    if (!ofChunk[k].empty()) {
-      const Volume window = chunks.window(plan.chunks[k][0] * 8, std::max(plan.chunks[k][1] * 8, topOfChunk[k]));
-      // In bands of block layers by the boxes' lowest slice, each with a block table of only the
-      // layers its boxes reach: in memory the window is the whole scan (128 MB of table at 8 GB).
-      std::map<std::int64_t, std::vector<std::size_t>> bands;
-      for (std::size_t c : ofChunk[k]) bands[boxes[c].lo[2] / (8 * kMeasureBandLayers)].push_back(c);
-      for (const auto& [band, which] : bands) {
-        std::int64_t bz0 = std::numeric_limits<std::int64_t>::max(), bz1 = 0;
-        for (std::size_t c : which) {
-          bz0 = std::min(bz0, boxes[c].lo[2] / 8);
-          bz1 = std::max(bz1, boxes[c].hi[2] / 8 + 1);
-        }
-        visitGrid(window, [&](const auto& grid) {
-          measureInWindow(grid, bz0, bz1, info, set, roles, levels, noise, seeds, boxes, which, out);
-        });
-      }
+  const std::vector<MeasureGroup> groups = measureGroups(chunks, plan, boxes);
+  std::size_t done = 0;
+  for (const MeasureGroup& group : groups) {
+    Volume window;
+    if (chunks.inMemory()) {
+      window = chunks.window(group.z0, group.z1);
+    } else {
+      BlockSelection only(labels.blocks()[0], labels.blocks()[1], group.z0 / 8, (group.z1 + 7) / 8);
+      for (std::size_t c : group.which) only.addBox(boxes[c].lo, boxes[c].hi);
+      window = chunks.selectedWindow(group.z0, group.z1, only);
     }
-    if (progress && progress->wasInterrupted(io::percentOf(k + 1, chunkCount))) throw io::Cancelled();
+    // In bands of block layers by the boxes' lowest slice, each with a block table of only the
+    // layers its boxes reach: in memory the window is the whole scan (128 MB of table at 8 GB).
+    std::map<std::int64_t, std::vector<std::size_t>> bands;
+    for (std::size_t c : group.which) bands[boxes[c].lo[2] / (8 * kMeasureBandLayers)].push_back(c);
+    for (const auto& [band, which] : bands) {
+      std::int64_t bz0 = std::numeric_limits<std::int64_t>::max(), bz1 = 0;
+      for (std::size_t c : which) {
+        bz0 = std::min(bz0, boxes[c].lo[2] / 8);
+        bz1 = std::max(bz1, boxes[c].hi[2] / 8 + 1);
+      }
+      visitGrid(window, [&](const auto& grid) {
+        measureInWindow(grid, bz0, bz1, info, set, roles, levels, noise, seeds, boxes, which, out);
+      });
+      done += which.size();
+      if (progress && progress->wasInterrupted(io::percentOf(static_cast<std::int64_t>(done),
+                                                              static_cast<std::int64_t>(boxes.size()))))
+        throw io::Cancelled();
+    }
   }
   return out;
 }

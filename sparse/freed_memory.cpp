@@ -1,8 +1,11 @@
 #include "sparse/freed_memory.h"
 
 #include <sys/types.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,20 @@ namespace ctvdb::sparse {
 Mallctl jemallocMallctl() { return reinterpret_cast<Mallctl>(::dlsym(RTLD_DEFAULT, "mallctl")); }
 
 namespace {
+
+constexpr unsigned kAllArenas = 4096;  // MALLCTL_ARENAS_ALL
+std::atomic<std::int64_t> residentBudget{0};
+
+// The resident pages of mapped files (the libraries' code, mostly): /proc/self/statm's third
+// field (shared pages), in bytes; 0 where it cannot be read.
+std::int64_t mappedFileBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  long long size = 0, resident = 0, shared = 0;
+  const int n = std::fscanf(f, "%lld %lld %lld", &size, &resident, &shared);
+  std::fclose(f);
+  return n == 3 ? shared * static_cast<std::int64_t>(::sysconf(_SC_PAGESIZE)) : 0;
+}
 
 void writeDecay(Mallctl mallctl, const std::string& name, ssize_t ms) {
   mallctl(name.c_str(), nullptr, nullptr, &ms, sizeof(ms));
@@ -39,6 +56,21 @@ std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds) {
   std::size_t size = sizeof(inForce);
   if (mallctl("arena.0.dirty_decay_ms", &inForce, &size, nullptr, 0) != 0) return -1;
   return static_cast<std::int64_t>(inForce);
+}
+
+void keepResidentWithin(std::int64_t budgetBytes) { residentBudget.store(budgetBytes); }
+
+bool returnFreedMemoryNearBudget() {
+  const std::int64_t budget = residentBudget.load();
+  const Mallctl mallctl = jemallocMallctl();
+  if (budget <= 0 || !mallctl) return false;
+  std::uint64_t epoch = 1;
+  std::size_t epochSize = sizeof(epoch);
+  mallctl("epoch", &epoch, &epochSize, &epoch, epochSize);  // refreshes the statistics
+  std::size_t resident = 0, size = sizeof(resident);
+  if (mallctl("stats.resident", &resident, &size, nullptr, 0) != 0) return false;
+  if (static_cast<std::int64_t>(resident) + mappedFileBytes() < budget / 4 * 3) return false;
+  return mallctl(("arena." + std::to_string(kAllArenas) + ".purge").c_str(), nullptr, nullptr, nullptr, 0) == 0;
 }
 
 }  // namespace ctvdb::sparse

@@ -20,4 +20,15 @@ Mallctl jemallocMallctl();
 // not jemalloc (the Python module, the sanitizer builds): then it does nothing.
 std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds);
 
+// Out of core, the memory budget the process's resident memory should keep within (0: none, the
+// default). Set by the job that plans chunks (sparse/load_scan.h: openScanWithin).
+void keepResidentWithin(std::int64_t budgetBytes);
+
+// Called before each window of a chunked job, once the last one is freed: where the resident
+// memory (jemalloc's pages and the mapped files: the libraries) has reached 3/4 of that budget,
+// gives every arena's freed pages back to the system now, so that the next window starts from
+// the pages in use. Returns true when it did. Nothing where no budget is set or malloc is not
+// jemalloc.
+bool returnFreedMemoryNearBudget();
+
 }  // namespace ctvdb::sparse

@@ -109,15 +109,20 @@ FloatRange scanFloatRange(io::SliceSource& source, io::Interrupter* progress) {
 namespace {
 
 Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, std::int64_t bz0,
-                   std::int64_t bz1, const SlabFn& onSlab, const FloatRange* known = nullptr) {
+                   std::int64_t bz1, const SlabFn& onSlab, const FloatRange* known = nullptr,
+                   const BlockSelection* only = nullptr) {
+  constexpr std::array<double, 3> kNoRepair{0.0, 0.0, 0.0};
   initializeGrids();
   switch (source.info().type) {
     case io::VoxelType::UInt8:
-      return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab);
+      return ingestTyped<std::uint8_t, UInt8Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, kNoRepair, true,
+                                                  only);
     case io::VoxelType::Int16:
-      return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0, bz0, bz1, onSlab);
+      return ingestTyped<std::int16_t, UInt16Grid>(source, options, progress, 32768.0, 1.0, bz0, bz1, onSlab, kNoRepair, true,
+                                                  only);
     case io::VoxelType::UInt16:
-      return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab);
+      return ingestTyped<std::uint16_t, UInt16Grid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, kNoRepair, true,
+                                                  only);
     case io::VoxelType::Float32: {
       using NF = IngestOptions::NonFinite;
       const bool wholeScan = bz0 == 0 && bz1 >= (source.info().dims[2] + 7) / 8;
@@ -139,8 +144,9 @@ Volume ingestRange(io::SliceSource& source, const IngestOptions& options, io::In
       const bool report = !known;
       if (options.quantize)
         return ingestTyped<float, UInt16Grid>(source, options, progress, p.offset, p.scale, bz0, bz1, onSlab, p.repair,
-                                              report);
-      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, p.repair, report);
+                                              report, only);
+      return ingestTyped<float, FloatGrid>(source, options, progress, 0.0, 1.0, bz0, bz1, onSlab, p.repair, report,
+                                             only);
     }
   }
   throw io::InputError(source.path(), "unsupported voxel type");
@@ -153,13 +159,14 @@ Volume ingest(io::SliceSource& source, const IngestOptions& options, io::Interru
 }
 
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
-                    const SlabFn& onSlab, io::Interrupter* progress) {
-  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab);
+                    const SlabFn& onSlab, io::Interrupter* progress, const BlockSelection* only) {
+  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab, nullptr, only);
 }
 
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
-                    const FloatRange& range, const SlabFn& onSlab, io::Interrupter* progress) {
-  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab, &range);
+                    const FloatRange& range, const SlabFn& onSlab, io::Interrupter* progress,
+                    const BlockSelection* only) {
+  return ingestRange(source, options, progress, z0 / 8, (z1 + 7) / 8, onSlab, &range, only);
 }
 
 }  // namespace ctvdb::sparse

@@ -13,6 +13,8 @@
 
 namespace ctvdb::sparse {
 
+class BlockSelection;
+
 struct IngestOptions {
   // Values below this (as read) are clamped to the background. Lossy; info() records it.
   std::optional<double> airBelow;
@@ -33,9 +35,12 @@ Volume ingest(io::SliceSource& source, const IngestOptions& options = {}, io::In
 // the scan's dims and transform and a tree of just those slices; its minValue and maxValue are
 // those slices', its contentHash 0. onSlab, if given, sees each slab's voxels as read (before any
 // conversion) in z order: layer bz, its bytes. Not with --quantize on float scans (InputError).
+// `only`, if given, names the blocks built (sparse/block_selection.h); the rest of the slices'
+// blocks are left out, and minValue and maxValue are those of the blocks built.
 using SlabFn = std::function<void(std::int64_t bz, const void* data, std::size_t bytes)>;
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
-                    const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr);
+                    const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr,
+                    const BlockSelection* only = nullptr);
 
 // A float scan's range over its finite voxels ({0, 0} when none is finite) and its NaN and Inf
 // voxels: their count and the first one's linear index (x fastest). Read slice by slice, one slice
@@ -56,7 +61,8 @@ void reportNonFinite(const std::string& path, const io::ScanInfo& scan, const In
 // whole scan's `range` from scanFloatRange: the same voxels as ingest stores for those slices. It
 // neither refuses nor reports NaN and Inf: the caller does, once (reportNonFinite).
 Volume ingestSlices(io::SliceSource& source, const IngestOptions& options, std::int64_t z0, std::int64_t z1,
-                    const FloatRange& range, const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr);
+                    const FloatRange& range, const SlabFn& onSlab = {}, io::Interrupter* progress = nullptr,
+                    const BlockSelection* only = nullptr);
 
 // The content hash of a scan (Volume::info().contentHash): XXH3 over the dims, the type, the
 // options that change the voxels, then every slab's voxels as read, in z order.

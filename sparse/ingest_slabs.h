@@ -211,11 +211,11 @@ class SlabBuilder {
 
 // Slices [bz0 * 8, bz1 * 8) of the scan; the content hash only for the whole scan (bz0 == 0 and
 // bz1 == all layers), else onSlab sees each slab's voxels as read. nonFiniteValues: what NaN, +Inf
-// and -Inf become when options.nonFinite repairs them.
+// and -Inf become when options.nonFinite repairs them; `only`: the blocks built, if given.
 template <typename SrcT, typename GridT>
 Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::Interrupter* progress, double offset,
                    double scale, std::int64_t bz0, std::int64_t bz1, const SlabFn& onSlab,
-                   std::array<double, 3> nonFiniteValues, bool report) {
+                   std::array<double, 3> nonFiniteValues, bool report, const BlockSelection* only) {
   using LeafT = typename GridT::TreeType::LeafNodeType;
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
@@ -236,10 +236,12 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
 
   const std::int64_t nbx = (scan.dims[0] + 7) / 8, nby = (scan.dims[1] + 7) / 8, nbz = (scan.dims[2] + 7) / 8;
   const std::size_t slabVoxels = static_cast<std::size_t>(scan.sliceVoxels() * kLeafDim);
-  // One slab buffer and one row of block results per pipeline slot (sparse/slab_pipeline.h).
+  // One slab buffer and one row of block results per pipeline slot (sparse/slab_pipeline.h); one
+  // slot where only selected blocks are built (the read is most of the time, and half the memory).
   using Result = ingest_detail::BlockResult<LeafT>;
-  std::vector<std::vector<SrcT>> buffers(kSlabSlots, std::vector<SrcT>(slabVoxels));
-  std::vector<std::vector<Result>> blocks(kSlabSlots);
+  const int slots = only ? 1 : kSlabSlots;
+  std::vector<std::vector<SrcT>> buffers(static_cast<std::size_t>(slots), std::vector<SrcT>(slabVoxels));
+  std::vector<std::vector<Result>> blocks(static_cast<std::size_t>(slots));
   for (auto& row : blocks) row.resize(static_cast<std::size_t>(nbx * nby));
   ingest_detail::SlabBuilder<SrcT, GridT> builder(scan, offset, scale, background, options.airBelow, nonFiniteValues);
 
@@ -267,6 +269,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbx * nby, 16), [&](const auto& r) {
       for (std::int64_t b = r.begin(); b != r.end(); ++b) {
         out[b] = Result();
+        if (only && !only->contains(b % nbx, b / nbx, bz)) continue;
         builder.build(buffers[slot].data(), bz * kLeafDim, slices(bz), b % nbx, b / nbx, out[b]);
       }
     });
@@ -289,7 +292,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
     }
     if (progress && progress->wasInterrupted(io::percentOf(bz + 1 - bz0, bz1 - bz0))) throw io::Cancelled();
   };
-  runSlabPipeline(bz0, bz1, read, build, insert);
+  runSlabPipeline(bz0, bz1, read, build, insert, slots);
   if (progress) progress->end();
   const std::uint64_t contentHash = whole ? hash.digest() : 0;
 

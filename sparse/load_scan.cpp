@@ -78,6 +78,7 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
     ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, haloLayers, chunks->openBytes());
     if (!plan.whole()) {
       // Each window is freed before the next: its pages should leave the peak, not stay cached.
+      keepResidentWithin(budgetBytes);
       out.note = planNote(from, plan, budgetBytes, haloLayers, returnFreedMemoryWithin(kOutOfCoreDecayMs));
       chunks->prepare(progress);  // a float scan's range, for --quantize and --nonfinite clamp
       out.chunks = std::move(chunks);

@@ -172,10 +172,18 @@ RingFit fitBackground(const CandidateWindow& w, const std::vector<Voxel>& seed, 
   return out;
 }
 
+// Each voxel's threshold, isoFraction of the way from the gas level to its local background:
+// computed where it is read (the same expression each time), not stored (8 bytes a voxel).
+struct LocalThreshold {
+  const std::vector<double>& background;
+  double gasLevel, isoFraction;
+  double operator[](std::size_t i) const { return gasLevel + isoFraction * (background[i] - gasLevel); }
+};
+
 // The voxels below their local threshold within one voxel of the seed (neither boundary nor
 // another object), connected to the seed's voxel deepest below it; in z, y, x order.
 std::vector<Voxel> growBelow(const CandidateWindow& w, const std::vector<Voxel>& seed,
-                             const std::vector<std::uint8_t>& distSeed, const std::vector<double>& threshold,
+                             const std::vector<std::uint8_t>& distSeed, const LocalThreshold& threshold,
                              bool connectivity26) {
   std::int64_t start = -1;
   for (const auto& v : seed) {
@@ -248,9 +256,7 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
     for (const auto& v : seed) atSeed.add(background[w.index(v[0], v[1], v[2])]);
     m.gasLevel = 2.0 * atSeed.mean() + levels.gasMirror;
   }
-  std::vector<double> threshold(background.size());
-  for (std::size_t i = 0; i < threshold.size(); ++i)
-    threshold[i] = m.gasLevel + levels.isoFraction * (background[i] - m.gasLevel);
+  const LocalThreshold threshold{background, m.gasLevel, levels.isoFraction};
   m.voxels = growBelow(w, seed, distSeed, threshold, levels.connectivity26);
   if (m.voxels.empty()) return m;
 

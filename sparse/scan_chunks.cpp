@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "io/input_error.h"
+#include "sparse/freed_memory.h"
 #include "sparse/mapped_pages.h"
 #include "sparse/slab_pipeline.h"
 #include "sparse/vdb_metadata.h"
@@ -113,7 +114,16 @@ class VdbFileChunks : public ScanChunks {
     return blocks * kTopologyBytesPerBlock + std::min(2 * kReleaseEveryBytes, blocks * windowBytesPerBlock(header_.info()));
   }
 
-  Volume window(std::int64_t z0, std::int64_t z1) override {
+  Volume window(std::int64_t z0, std::int64_t z1) override { return load(z0, z1, nullptr); }
+  Volume selectedWindow(std::int64_t z0, std::int64_t z1, const BlockSelection& only) override {
+    return load(z0, z1, &only);
+  }
+
+ private:
+  // The window's leaves, all of them or the `only` ones, loaded from the file (the others stay
+  // out of core in the copy: read if touched).
+  Volume load(std::int64_t z0, std::int64_t z1, const BlockSelection* only) {
+    returnFreedMemoryNearBudget();
     const auto& dims = header_.scan().dims;
     z0 = std::clamp<std::int64_t>(z0, 0, dims[2]);
     z1 = std::clamp<std::int64_t>(z1, z0, dims[2]);
@@ -132,7 +142,10 @@ class VdbFileChunks : public ScanChunks {
         std::int64_t pending = 0;
         for (const auto& layer : layers) {
           tbb::parallel_for(tbb::blocked_range<std::size_t>(0, layer.size(), 64), [&](const auto& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) layer[i]->buffer().data();
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+              const openvdb::Coord o = layer[i]->origin();
+              if (!only || only->contains(o.x() >> 3, o.y() >> 3, o.z() >> 3)) layer[i]->buffer().data();
+            }
           });
           pending += static_cast<std::int64_t>(layer.size() * sizeof(typename LeafT::ValueType) * LeafT::SIZE);
           if (pending >= kReleaseEveryBytes) {
@@ -152,7 +165,6 @@ class VdbFileChunks : public ScanChunks {
     }
   }
 
- private:
   // The grid with delayed loading: its topology in memory, every leaf's voxels left in the file
   // (a leaf is loaded when touched). OpenVDB reads the file through a mapping and passes every
   // page on the way (each leaf's header before its buffer), so a thread gives the pages back

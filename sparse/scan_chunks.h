@@ -20,6 +20,7 @@
 
 #include "io/progress.h"
 #include "io/sub_progress.h"
+#include "sparse/block_selection.h"
 #include "sparse/parallel_cancel.h"
 #include "sparse/volume.h"
 
@@ -55,6 +56,11 @@ class ScanChunks {
   virtual const Volume& header() const = 0;
   // A Volume holding every voxel of slices [z0, z1) (clamped to the scan), maybe more.
   virtual Volume window(std::int64_t z0, std::int64_t z1) = 0;
+  // A Volume holding at least the `only` blocks of slices [z0, z1), for reads of those blocks
+  // alone: a source that reads the scan again builds (or loads) just those. Here: window().
+  virtual Volume selectedWindow(std::int64_t z0, std::int64_t z1, const BlockSelection& /*only*/) {
+    return window(z0, z1);
+  }
   virtual bool inMemory() const = 0;
   // False while the header's value range and content hash are not known yet: a scan read
   // straight from its reader learns them in its first pass over every slab (leaf statistics).

@@ -8,6 +8,7 @@
 
 #include "io/input_error.h"
 #include "io/open_scan.h"
+#include "sparse/freed_memory.h"
 #include "sparse/ingest.h"
 #include "sparse/load_scan.h"
 #include "sparse/volume_grid.h"
@@ -88,8 +89,16 @@ class SourceChunks : public ScanChunks {
     header_.impl().info = header.info();
   }
 
-  Volume window(std::int64_t z0, std::int64_t z1) override {
+  Volume window(std::int64_t z0, std::int64_t z1) override { return read(z0, z1, nullptr); }
+  // Once the scan has been read through (complete), only the selected blocks are built.
+  Volume selectedWindow(std::int64_t z0, std::int64_t z1, const BlockSelection& only) override {
+    return read(z0, z1, complete() ? &only : nullptr);
+  }
+
+ private:
+  Volume read(std::int64_t z0, std::int64_t z1, const BlockSelection* only) {
     prepare(nullptr);
+    returnFreedMemoryNearBudget();
     const auto& dims = header_.scan().dims;
     z0 = std::clamp<std::int64_t>(z0, 0, dims[2]);
     z1 = std::clamp<std::int64_t>(z1, z0, dims[2]);
@@ -102,14 +111,14 @@ class SourceChunks : public ScanChunks {
     };
     // The window's leaf statistics as its slabs go by (sparse/slab_stats.h), where they stream.
     std::unique_ptr<SlabStats> stats;
-    if (SlabStats::streams(source_.info(), options_.airBelow.has_value()))
+    if (!only && SlabStats::streams(source_.info(), options_.airBelow.has_value()))
       stats = SlabStats::create(source_.info(), z0 / 8, (z1 + 7) / 8);
     const SlabFn onSlab = [&](std::int64_t bz, const void* data, std::size_t bytes) {
       hashSlab(bz, data, bytes);
       if (stats) stats->add(bz, data);
     };
-    Volume w = range_ ? ingestSlices(source_, options_, z0, z1, *range_, onSlab)
-                      : ingestSlices(source_, options_, z0, z1, onSlab);
+    Volume w = range_ ? ingestSlices(source_, options_, z0, z1, *range_, onSlab, nullptr, only)
+                      : ingestSlices(source_, options_, z0, z1, onSlab, nullptr, only);
     if (stats) w.impl().streamedStats = std::make_shared<const LayerStats>(stats->finish());
     VolumeInfo& header = header_.impl().info;
     if (learning) {
@@ -129,7 +138,6 @@ class SourceChunks : public ScanChunks {
     return w;
   }
 
- private:
   IngestOptions options_;
   bool needsRange_ = false;
   std::optional<FloatRange> range_;
