@@ -58,7 +58,10 @@ std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds) {
   return static_cast<std::int64_t>(inForce);
 }
 
-void keepResidentWithin(std::int64_t budgetBytes) { residentBudget.store(budgetBytes); }
+bool keepResidentWithin(std::int64_t budgetBytes) {
+  residentBudget.store(budgetBytes);
+  return jemallocMallctl() != nullptr;
+}
 
 bool returnFreedMemoryNearBudget() {
   const std::int64_t budget = residentBudget.load();

@@ -21,8 +21,9 @@ Mallctl jemallocMallctl();
 std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds);
 
 // Out of core, the memory budget the process's resident memory should keep within (0: none, the
-// default). Set by the job that plans chunks (sparse/load_scan.h: openScanWithin).
-void keepResidentWithin(std::int64_t budgetBytes);
+// default). Set by the job that plans chunks (sparse/load_scan.h: openScanWithin). Returns false
+// where malloc is not jemalloc: then the budget is not watched.
+bool keepResidentWithin(std::int64_t budgetBytes);
 
 // Called before each window of a chunked job, once the last one is freed: where the resident
 // memory (jemalloc's pages and the mapped files: the libraries) has reached 3/4 of that budget,

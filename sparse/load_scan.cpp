@@ -40,7 +40,7 @@ namespace {
 constexpr std::int64_t kOutOfCoreDecayMs = 1000;  // bench/RESULTS.md: 1 GB at 256 MB, 615 -> 516 MB, +7 % time
 
 std::string planNote(const char* from, const ChunkPlan& plan, std::int64_t budgetBytes, std::int64_t haloLayers,
-                     std::int64_t decayMs) {
+                     std::int64_t decayMs, bool watched) {
   char note[400];
   std::snprintf(note, sizeof(note),
                 "out of core (%s): %zu chunks of %lld block layers (%lld slices) and %lld of halo, about %.0f MB a "
@@ -50,6 +50,7 @@ std::string planNote(const char* from, const ChunkPlan& plan, std::int64_t budge
                 budgetBytes / 1048576.0, plan.fits ? "" : " (too small: one layer per chunk)");
   std::string out = note;
   if (decayMs >= 0) out += "; freed memory goes back to the system within " + std::to_string(decayMs) + " ms";
+  if (watched) out += ", and at once between windows near the budget";
   return out;
 }
 
@@ -78,8 +79,8 @@ OpenedScan openScanWithin(const std::string& path, const LoadOptions& options, s
     ChunkPlan plan = planChunks(chunks->header().info(), budgetBytes, haloLayers, chunks->openBytes());
     if (!plan.whole()) {
       // Each window is freed before the next: its pages should leave the peak, not stay cached.
-      keepResidentWithin(budgetBytes);
-      out.note = planNote(from, plan, budgetBytes, haloLayers, returnFreedMemoryWithin(kOutOfCoreDecayMs));
+      const bool watched = keepResidentWithin(budgetBytes);
+      out.note = planNote(from, plan, budgetBytes, haloLayers, returnFreedMemoryWithin(kOutOfCoreDecayMs), watched);
       chunks->prepare(progress);  // a float scan's range, for --quantize and --nonfinite clamp
       out.chunks = std::move(chunks);
       out.plan = std::move(plan);

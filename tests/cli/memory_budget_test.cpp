@@ -49,8 +49,12 @@ TEST(MemoryBudget, HistogramAndPoresOutOfCoreEqualInMemory) {
                  tmp.file("ooc.vdb"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("out of core"), std::string::npos) << r.err;
-    // Read back from jemalloc's settings, not echoed: each window's pages leave within a second.
-    EXPECT_NE(r.err.find("freed memory goes back to the system within 1000 ms"), std::string::npos) << r.err;
+    // Read back from jemalloc's settings, not echoed: each window's pages leave within a second,
+    // and between windows at once where the process nears the budget (always, at 1 MB).
+    EXPECT_NE(r.err.find("freed memory goes back to the system within 1000 ms, and at once between windows near "
+                         "the budget"),
+              std::string::npos)
+        << r.err;
     EXPECT_EQ(readText(tmp.file("mem.csv")), readText(tmp.file("ooc.csv")));
     EXPECT_TRUE(fileExists(tmp.file("ooc.vdb")));
   }

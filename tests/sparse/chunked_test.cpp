@@ -14,6 +14,7 @@
 
 #include "io/input_error.h"
 #include "io/phantom.h"
+#include "sparse/block_selection.h"
 #include "sparse/block_table.h"
 #include "sparse/feature_size.h"
 #include "sparse/histogram.h"
@@ -408,4 +409,44 @@ TEST(Chunked, BlockTableOfABandEqualsTheWholeTableThere) {
       EXPECT_GT(leaves, 0);
     }
   });
+}
+
+// A selected window (the boxes of candidates measured out of core) holds the selected blocks'
+// voxels as a whole window does. Read from the scan's reader, once it has been read through, it
+// builds only those; from a .vdb, it loads only those.
+TEST(Chunked, SelectedWindowsHoldTheSelectedBlocksOnly) {
+  test::TempDir dir;
+  io::PhantomOptions o;
+  o.dims = {90, 84, 100};
+  o.seed = 7;
+  o.poreCount = 40;
+  const std::string mhd = dir.file("p.mhd");
+  io::writePhantom(mhd, o);
+  const sparse::Volume volume = sparse::loadScan(mhd);
+  sparse::writeVolumeVdb(volume, dir.file("p.vdb"), false);
+  sparse::BlockSelection only(12, 11, 3, 8);  // slices 24..63
+  only.addBox({10, 20, 30}, {25, 33, 41});      // blocks x 1..3, y 2..4, z 3..5
+  only.addBox({80, 0, 56}, {89, 7, 63});        // x 10..11, y 0, z 7
+  EXPECT_EQ(only.count(), 3 * 3 * 3 + 2);
+  EXPECT_TRUE(only.contains(3, 4, 5));
+  EXPECT_FALSE(only.contains(3, 4, 6));
+  EXPECT_FALSE(only.contains(1, 2, 2));  // below the selection's layers
+
+  auto source = sparse::sourceChunks(mhd);
+  const sparse::ChunkPlan plan = sparse::fixedChunkPlan(source->header().info(), 4);
+  sparse::forEachChunkWindow(*source, plan, 1, nullptr, [](const auto&, const sparse::Volume&, io::Interrupter*) {});
+  ASSERT_TRUE(source->complete());
+  auto file = sparse::vdbFileChunks(dir.file("p.vdb"));
+  for (sparse::ScanChunks* chunks : {source.get(), file.get()}) {
+    const sparse::Volume w = chunks->selectedWindow(24, 64, only);
+    for (std::int64_t z = 24; z < 64; ++z)
+      for (std::int64_t y = 0; y < 84; ++y)
+        for (std::int64_t x = 0; x < 90; ++x)
+          if (only.contains(x / 8, y / 8, z / 8)) {
+            ASSERT_EQ(w.value(x, y, z), volume.value(x, y, z)) << x << " " << y << " " << z;
+          }
+  }
+  // From the reader, no leaf beyond the selected blocks.
+  EXPECT_LE(source->selectedWindow(24, 64, only).leafCount(), only.count());
+  EXPECT_GT(source->window(24, 64).leafCount(), 4 * only.count());
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/memory_source.h"
+#include "sparse/block_selection.h"
 #include "sparse/block_transpose.h"
 
 using namespace ctvdb;
@@ -115,4 +116,31 @@ TEST(Ingest, SameTreeWhateverTheThreads) {
   for (std::int64_t z = 0; z < 70; z += 3)
     for (std::int64_t y = 0; y < 40; ++y)
       for (std::int64_t x = 0; x < 48; ++x) ASSERT_EQ(one.value(x, y, z), many.value(x, y, z));
+}
+
+// Ingest with a selection builds the selected blocks, with the voxels a whole ingest stores, and
+// leaves the other blocks out (background); the value range is that of the blocks built.
+TEST(Ingest, ASelectionBuildsOnlyItsBlocks) {
+  const std::array<std::int64_t, 3> dims{40, 36, 29};
+  std::vector<std::uint16_t> voxels;
+  auto source = scanOf<std::uint16_t>(dims, io::VoxelType::UInt16, &voxels);
+  const sparse::Volume whole = sparse::ingest(source);
+  sparse::BlockSelection only(5, 5, 1, 4);
+  only.addBox({20, 17, 9}, {35, 30, 17});  // blocks x 2..4, y 2..3, z 1..2: noise, leaves
+  only.addBox({0, 0, 24}, {7, 7, 28});     // block (0, 0, 3): zero, background
+  const sparse::Volume part = sparse::ingestSlices(source, {}, 8, 29, {}, nullptr, &only);
+  EXPECT_EQ(part.leafCount(), 3 * 2 * 2);
+  double lo = 1e300, hi = -1e300;
+  for (std::int64_t z = 8; z < dims[2]; ++z)
+    for (std::int64_t y = 0; y < dims[1]; ++y)
+      for (std::int64_t x = 0; x < dims[0]; ++x) {
+        const bool selected = only.contains(x / 8, y / 8, z / 8);
+        ASSERT_EQ(part.value(x, y, z), selected ? whole.value(x, y, z) : 0.0) << x << " " << y << " " << z;
+        if (selected) {
+          lo = std::min(lo, whole.value(x, y, z));
+          hi = std::max(hi, whole.value(x, y, z));
+        }
+      }
+  EXPECT_EQ(part.info().minValue, lo);
+  EXPECT_EQ(part.info().maxValue, hi);
 }
