@@ -210,18 +210,18 @@ std::int64_t windowBytesPerBlock(const VolumeInfo& info) {
 }
 
 std::int64_t scanBytesPerBlock() {
-  // Leaf statistics (12 + 8 while computed), the feature-size block regions while they are
-  // built (~200 with their small allocations) and its tables, the pores' per-block lists.
-  return 288;
+  // Leaf statistics (12 + 8 while computed), the feature-size labels and their block regions
+  // while they are built (24 bytes a region, sparse/block_labels.h), the pores' seeds. Measured
+  // ~100 at the peak of the pore job on the 1 GB phantom (bench/RESULTS.md); noisier scans hold
+  // more regions a block.
+  return 160;
 }
 
 ChunkPlan planChunks(const VolumeInfo& info, std::int64_t budgetBytes, std::int64_t haloLayers,
                      std::int64_t openBytes) {
   const std::int64_t n = layerCount(info), perLayer = blocksPerLayer(info);
-  // Plus the reader's slabs: ingest's pipeline slots (sparse/slab_pipeline.h) and the four a
-  // streamed source keeps for halos.
-  const std::int64_t fixed = n * perLayer * scanBytesPerBlock() +
-                             (kSlabSlots + 4) * perLayer * kLeafVoxels * storedBytes(info.storage) + openBytes;
+  // Plus what the source keeps open (a reader's slabs, a .vdb's topology).
+  const std::int64_t fixed = n * perLayer * scanBytesPerBlock() + openBytes;
   const std::int64_t layerBytes = perLayer * windowBytesPerBlock(info);
   const std::int64_t room = budgetBytes - fixed;
   const std::int64_t windowLayers = layerBytes > 0 ? room / layerBytes : n;

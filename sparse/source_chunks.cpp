@@ -10,7 +10,9 @@
 #include "io/open_scan.h"
 #include "sparse/freed_memory.h"
 #include "sparse/ingest.h"
+#include "sparse/leaf_layout.h"
 #include "sparse/load_scan.h"
+#include "sparse/slab_pipeline.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -27,6 +29,7 @@ class SlabCacheSource : public io::SliceSource {
   bool seekable() const override { return source_->seekable(); }
   const io::ScanInfo& info() const override { return source_->info(); }
   io::SliceSource& uncached() { return *source_; }
+  std::int64_t kept() const { return static_cast<std::int64_t>(keep_); }
   const std::string& path() const override { return source_->path(); }
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
     const std::size_t bytes = static_cast<std::size_t>(count * info().sliceBytes());
@@ -70,6 +73,11 @@ class SourceChunks : public ScanChunks {
   const Volume& header() const override { return header_; }
   bool inMemory() const override { return false; }
   bool complete() const override { return hashed_ == layers_; }
+  // The slabs in flight: ingest's pipeline slots (sparse/slab_pipeline.h) and those the slab
+  // cache keeps for halos (none for a seekable source).
+  std::int64_t openBytes() const override {
+    return (kSlabSlots + source_.kept()) * kLeafDim * source_.info().sliceBytes();
+  }
 
   // A float scan with --quantize or --nonfinite clamp: a first pass over the reader, one slice in
   // memory, learns the range of the finite voxels (the quantization's step, the clamp's values)

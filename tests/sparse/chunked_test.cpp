@@ -145,8 +145,7 @@ TEST(Chunked, PlanKeepsWindowsWithinTheBudget) {
   info.scan.type = io::VoxelType::UInt16;
   info.storage = sparse::StorageType::UInt16;
   const std::int64_t perLayer = 256 * 256;
-  // The reader's slabs: ingest's pipeline slots and the four a streamed source keeps.
-  const std::int64_t fixed = 125 * perLayer * sparse::scanBytesPerBlock() + (sparse::kSlabSlots + 4) * perLayer * 1024;
+  const std::int64_t fixed = 125 * perLayer * sparse::scanBytesPerBlock();
   for (std::int64_t mb : {3600, 5000, 8000}) {
     const std::int64_t budget = mb << 20;
     const sparse::ChunkPlan plan = sparse::planChunks(info, budget, 1);
@@ -166,7 +165,7 @@ TEST(Chunked, PlanKeepsWindowsWithinTheBudget) {
     EXPECT_EQ(next, 125);
   }
   EXPECT_TRUE(sparse::planChunks(info, std::int64_t{64} << 30, 1).whole());
-  const sparse::ChunkPlan tiny = sparse::planChunks(info, std::int64_t{2800} << 20, 1);
+  const sparse::ChunkPlan tiny = sparse::planChunks(info, std::int64_t{1400} << 20, 1);
   EXPECT_FALSE(tiny.fits);
   EXPECT_EQ(tiny.blockLayers, 1);
 }
@@ -433,6 +432,8 @@ TEST(Chunked, SelectedWindowsHoldTheSelectedBlocksOnly) {
   EXPECT_FALSE(only.contains(1, 2, 2));  // below the selection's layers
 
   auto source = sparse::sourceChunks(mhd);
+  // A raw file is read again for halos: the plan counts ingest's slabs in flight, no cache.
+  EXPECT_EQ(source->openBytes(), sparse::kSlabSlots * 8 * 90 * 84 * 2);
   const sparse::ChunkPlan plan = sparse::fixedChunkPlan(source->header().info(), 4);
   sparse::forEachChunkWindow(*source, plan, 1, nullptr, [](const auto&, const sparse::Volume&, io::Interrupter*) {});
   ASSERT_TRUE(source->complete());
