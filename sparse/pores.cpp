@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sparse/candidate_set.h"
+#include "sparse/chessboard_distance.h"
 
 namespace ctvdb::sparse {
 namespace {
@@ -55,9 +56,11 @@ void forEachBlockOnRing(const std::int64_t (&c)[3], std::int64_t R, Fn fn) {
 
 // Distance in world units from c (index space) to the nearest outside voxel, searching rings
 // of blocks outward until no nearer voxel can remain.
+// `rings`: each block's chessboard distance to the nearest block of outside air (kind != 0): the
+// rings inside it hold none, and the search starts there.
 double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>& outsideRegion,
-                         const std::vector<std::uint8_t>& kind, const std::array<double, 3>& c,
-                         const std::array<double, 3>& spacing) {
+                         const std::vector<std::uint8_t>& kind, const std::vector<std::uint8_t>& rings,
+                         const std::array<double, 3>& c, const std::array<double, 3>& spacing) {
   const auto& nb = fs.blocks();
   const auto& dims = fs.dims();
   const double minSpacing = std::min({spacing[0], spacing[1], spacing[2]});
@@ -70,7 +73,7 @@ double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>&
   };
   const std::int64_t maxR = std::max({nb[0], nb[1], nb[2]});
   double best2 = best;
-  for (std::int64_t R = 0; R <= maxR; ++R) {
+  for (std::int64_t R = rings[static_cast<std::size_t>((cb[2] * nb[1] + cb[1]) * nb[0] + cb[0])]; R <= maxR; ++R) {
     forEachBlockOnRing(cb, R, [&](std::int64_t bx, std::int64_t by, std::int64_t bz) {
       if (bx < 0 || by < 0 || bz < 0 || bx >= nb[0] || by >= nb[1] || bz >= nb[2]) return;
       const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
@@ -273,10 +276,11 @@ std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const Fea
   }
   const std::vector<std::uint8_t> outside = outsideRegions(fs);
   const auto kind = outsideBlocks(fs, outside);
+  const auto rings = chessboardDistance(kind, fs.blocks());
   const auto& sp = header.scan().spacing;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pores.size(), 16), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
-      pores[i].distanceToSurface = distanceToOutside(fs, outside, kind, pores[i].centroidIndex, sp);
+      pores[i].distanceToSurface = distanceToOutside(fs, outside, kind, rings, pores[i].centroidIndex, sp);
   });
   finishPores(pores, kept, options.airLevel, sp);
   if (progress) progress->end();
