@@ -83,8 +83,9 @@ TEST(MemoryBudget, RejectsANonPositiveBudget) {
 
 TEST(MemoryBudget, QuantizeAndClampFloatScansOutOfCoreEqualInMemory) {
   TempDir tmp;
-  // A float scan, 64x60x72, with NaN and Inf voxels, named so that its dims and type are known.
-  const int nx = 64, ny = 60, nz = 72;
+  // A float scan, 64x60x144, with NaN and Inf voxels, named so that its dims and type are known
+  // (tall enough that 1 MB holds some of its block layers, quantized or not, not all).
+  const int nx = 64, ny = 60, nz = 144;
   std::vector<float> v(static_cast<std::size_t>(nx) * ny * nz);
   for (int z = 0; z < nz; ++z)
     for (int y = 0; y < ny; ++y)
@@ -93,7 +94,7 @@ TEST(MemoryBudget, QuantizeAndClampFloatScansOutOfCoreEqualInMemory) {
   v[(static_cast<std::size_t>(20) * ny + 7) * nx + 9] = std::numeric_limits<float>::quiet_NaN();
   v[(static_cast<std::size_t>(60) * ny + 2) * nx + 63] = std::numeric_limits<float>::infinity();
   v[(static_cast<std::size_t>(70) * ny + 59) * nx + 1] = -std::numeric_limits<float>::infinity();
-  const std::string raw = tmp.file("f_64x60x72_float32.raw");
+  const std::string raw = tmp.file("f_64x60x144_float32.raw");
   writeBytes(raw, v.data(), v.size() * sizeof(float));
 
   for (const std::string& options : {std::string("--quantize --nonfinite clamp"), std::string("--nonfinite clamp"),

@@ -79,15 +79,20 @@ class ScanTest(TempDirTest):
             ctvdb.open(self.path, crop=(0, 0, 0, 500, 10, 10), no_cache=True)
 
     def test_out_of_core_gives_the_same_voxels_and_pores(self):
-        chunked = ctvdb.open(self.path, no_cache=True, memory_budget_mb=1)
+        # Taller than the class's scan, so that 1 MB holds some of its block layers, not all.
+        path = phantom(self.tmp, "tall", dims=(72, 64, 112), seed=3)
+        raw = np.fromfile(path[:-4] + ".raw", dtype="<u2").reshape(112, 64, 72)
+        scan = ctvdb.open(path, no_cache=True)
+        chunked = ctvdb.open(path, no_cache=True, memory_budget_mb=1)
         self.assertFalse(chunked.in_memory)
         self.assertIn("out of core", chunked.note)
-        np.testing.assert_array_equal(chunked.window(0, 0, 0, 72, 64, 56), self.raw)
-        np.testing.assert_array_equal(chunked.window(2, 3, 5, 70, 60, 50), self.raw[5:50, 3:60, 2:70])
-        np.testing.assert_array_equal(chunked.slice("x", 30), self.raw[:, :, 30])
+        np.testing.assert_array_equal(chunked.window(0, 0, 0, 72, 64, 112), raw)
+        np.testing.assert_array_equal(chunked.window(2, 3, 5, 70, 60, 100), raw[5:100, 3:60, 2:70])
+        np.testing.assert_array_equal(chunked.slice("x", 30), raw[:, :, 30])
         self.assertIsNone(chunked.info["leaves"])
-        self.assertEqual(chunked.content_hash, self.scan.content_hash)
-        whole = ctvdb.find_pores(self.scan).table
+        self.assertEqual(chunked.content_hash, scan.content_hash)
+        whole = ctvdb.find_pores(scan).table
+        self.assertGreater(len(whole), 0)
         self.assertTrue(ctvdb.find_pores(chunked).table.equals(whole))
 
     def test_int16_scan_keeps_its_type_and_values(self):
