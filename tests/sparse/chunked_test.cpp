@@ -38,13 +38,24 @@ namespace {
 
 // A phantom whose dims are not multiples of 8, so the last block layer, row and column are
 // partial, with pores near chunk faces at every chunk thickness tried.
-sparse::Volume phantomVolume() {
+io::PhantomOptions phantomOptions() {
   io::PhantomOptions o;
   o.dims = {90, 84, 100};
   o.seed = 7;
   o.poreCount = 40;
-  io::PhantomSource source(o);
+  return o;
+}
+
+sparse::Volume phantomVolume() {
+  io::PhantomSource source(phantomOptions());
   return sparse::ingest(source);
+}
+
+// The same phantom as a MetaImage (header and raw file) in `dir`: a scan the reader streams.
+std::string phantomMhd(const test::TempDir& dir) {
+  const std::string mhd = dir.file("p.mhd");
+  io::writePhantom(mhd, phantomOptions());
+  return mhd;
 }
 
 struct Results {
@@ -229,12 +240,7 @@ TEST(Chunked, LhOverVdbChunksEqualsOneWholePass) {
 
 TEST(Chunked, SourceChunksStreamedFromTheReaderEqualOneWholePass) {
   test::TempDir dir;
-  io::PhantomOptions o;
-  o.dims = {90, 84, 100};
-  o.seed = 7;
-  o.poreCount = 40;
-  const std::string mhd = dir.file("p.mhd");
-  io::writePhantom(mhd, o);
+  const std::string mhd = phantomMhd(dir);
   const sparse::Volume volume = sparse::loadScan(mhd);
   auto memory = sparse::memoryChunks(volume);
   const Results whole = run(*memory, sparse::wholeScanPlan(volume.info()), dir.file("whole.csv"));
@@ -415,12 +421,7 @@ TEST(Chunked, BlockTableOfABandEqualsTheWholeTableThere) {
 // builds only those; from a .vdb, it loads only those.
 TEST(Chunked, SelectedWindowsHoldTheSelectedBlocksOnly) {
   test::TempDir dir;
-  io::PhantomOptions o;
-  o.dims = {90, 84, 100};
-  o.seed = 7;
-  o.poreCount = 40;
-  const std::string mhd = dir.file("p.mhd");
-  io::writePhantom(mhd, o);
+  const std::string mhd = phantomMhd(dir);
   const sparse::Volume volume = sparse::loadScan(mhd);
   sparse::writeVolumeVdb(volume, dir.file("p.vdb"), false);
   sparse::BlockSelection only(12, 11, 3, 8);  // slices 24..63
