@@ -20,6 +20,14 @@ constexpr std::int64_t kMeasureBandLayers = 16;  // block layers of candidates m
 
 constexpr std::int64_t kSeedBlocksAtOnce = 1 << 14;  // blocks gathered in parallel before their merge
 
+// Whether any voxel of block b is in a candidate's region: a look at the block's regions only.
+bool holdsACandidate(const FeatureSize& labels, const std::vector<std::int32_t>& candidateOf, std::int64_t b) {
+  const auto [first, last] = labels.nodesOfBlock(b);
+  for (std::size_t node = first; node < last; ++node)
+    if (candidateOf[labels.nodeRegion_[node]] >= 0) return true;
+  return false;
+}
+
 // The seeds (each candidate's voxels in its labelling), in block order. Each seed is reserved at
 // its region's size (exact: the seed is the region), and the blocks are gathered in parallel a
 // fixed run of blocks at a time, each run appended in block order before the next: the voxels in
@@ -41,7 +49,7 @@ std::vector<std::vector<Voxel>> gatherSeeds(const FeatureSize& labels, const std
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(run, runEnd, 256), [&](const auto& r) {
       for (std::int64_t b = r.begin(); b != r.end(); ++b) {
         auto& found = perBlock[static_cast<std::size_t>(b - run)];
-        if (labels.blockIsUniform(b) && candidateOf[labels.regionOfBlock(b)] < 0) continue;
+        if (!holdsACandidate(labels, candidateOf, b)) continue;
         const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
         for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z)
           for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8); ++y)

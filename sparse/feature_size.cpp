@@ -25,8 +25,7 @@ int FeatureSize::sizeBin(float tag, std::int64_t minSize, std::int64_t maxSize) 
 }
 
 bool FeatureSize::blockTag(std::int64_t b, float* out) const {
-  const std::size_t first = nodeOffset_[b];
-  const std::size_t last = static_cast<std::size_t>(b) + 1 < nodeOffset_.size() ? nodeOffset_[b + 1] : nodeRegion_.size();
+  const auto [first, last] = nodesOfBlock(b);
   const float t = tag(nodeRegion_[first]);
   for (std::size_t node = first + 1; node < last; ++node)
     if (tag(nodeRegion_[node]) != t) return false;

@@ -69,6 +69,11 @@ class FeatureSize {
   // The region of every voxel of block b is regionOfBlock(b) when the block is uniform.
   bool blockIsUniform(std::int64_t b) const { return labelIndex_[b] == kUniformBlock; }
   std::uint32_t regionOfBlock(std::int64_t b) const { return nodeRegion_[nodeOffset_[b]]; }
+  // Block b's union-find nodes, [first, last): its voxels' regions are nodeRegion_[first ... last).
+  std::array<std::size_t, 2> nodesOfBlock(std::int64_t b) const {
+    const std::size_t last = static_cast<std::size_t>(b) + 1 < nodeOffset_.size() ? nodeOffset_[b + 1] : nodeRegion_.size();
+    return {nodeOffset_[b], last};
+  }
   // Whether every voxel of block b has one tag (a uniform block, or one whose regions share a tag,
   // as the too-big air and the too-big part on either side of the surface), and that tag.
   bool blockTag(std::int64_t b, float* tag) const;
