@@ -55,9 +55,9 @@ void forEachBlockOnRing(const std::int64_t (&c)[3], std::int64_t R, Fn fn) {
 }
 
 // Distance in world units from c (index space) to the nearest outside voxel, searching rings
-// of blocks outward until no nearer voxel can remain.
-// `rings`: each block's chessboard distance to the nearest block of outside air (kind != 0): the
-// rings inside it hold none, and the search starts there.
+// of blocks outward until no nearer voxel can remain. The search starts at the ring `rings` gives
+// c's block (its chessboard distance to the nearest block of outside air, kind != 0): the rings
+// inside it hold none.
 double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>& outsideRegion,
                          const std::vector<std::uint8_t>& kind, const std::vector<std::uint8_t>& rings,
                          const std::array<double, 3>& c, const std::array<double, 3>& spacing) {
