@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sparse/block_table.h"
+#include "sparse/block_selection.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::sparse {
@@ -93,17 +93,23 @@ BlockNoise measureBlock(const double* r) {
   return out;
 }
 
+// Measures blocks [first, last) of blocksToMeasure (indices over nb blocks) in the grid, each
+// found by a probe for its leaf (a few thousand blocks: no table over the scan's blocks).
 template <typename GridT>
-void measureWindow(const GridT& grid, const VolumeInfo& info, const std::vector<std::int64_t>& blocksToMeasure,
-                   std::size_t first, std::size_t last, std::vector<BlockNoise>& out) {
+void measureWindow(const GridT& grid, const VolumeInfo& info, const std::array<std::int64_t, 3>& nb,
+                   const std::vector<std::int64_t>& blocksToMeasure, std::size_t first, std::size_t last,
+                   std::vector<BlockNoise>& out) {
   using TreeT = typename GridT::TreeType;
-  const BlockTable<TreeT> table(grid.tree(), info.scan.dims);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(first, last, 16), [&](const auto& range) {
+    openvdb::tree::ValueAccessor<const TreeT> acc(grid.tree());
     double v[512], r[512];
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      const auto& e = table.at(blocksToMeasure[i]);
-      if (!e.leaf) continue;  // a constant block holds no noise to measure
-      const auto* data = e.leaf->buffer().data();
+      const std::int64_t b = blocksToMeasure[i];
+      const openvdb::Coord origin(static_cast<int>(b % nb[0] * 8), static_cast<int>(b / nb[0] % nb[1] * 8),
+                                  static_cast<int>(b / (nb[0] * nb[1]) * 8));
+      const auto* leaf = acc.probeConstLeaf(origin);
+      if (!leaf) continue;  // a constant block holds no noise to measure
+      const auto* data = leaf->buffer().data();
       double sum = 0;
       for (int o = 0; o < 512; ++o) sum += v[o] = info.toValue(static_cast<double>(data[o]));
       blockResidual(v, r);
@@ -111,6 +117,32 @@ void measureWindow(const GridT& grid, const VolumeInfo& info, const std::vector<
       out[i].mean = sum / 512.0;
     }
   });
+}
+
+// Out of core, once the scan has been read through: the blocks (in block order) in windows of
+// just those blocks (sparse/block_selection.h), as many a window as the plan's window holds,
+// instead of every chunk's whole window for a few blocks of it.
+void measureSelected(ScanChunks& chunks, const ChunkPlan& plan, const std::array<std::int64_t, 3>& nb,
+                     const std::vector<std::int64_t>& blocks, std::vector<BlockNoise>& noise, io::Interrupter* progress) {
+  const VolumeInfo& info = chunks.header().info();
+  const std::size_t perWindow =
+      static_cast<std::size_t>(std::max<std::int64_t>(1, plan.windowBytes / windowBytesPerBlock(info)));
+  const std::int64_t layer = nb[0] * nb[1];
+  for (std::size_t first = 0; first < blocks.size(); first += perWindow) {
+    const std::size_t last = std::min(blocks.size(), first + perWindow);
+    const std::int64_t bz0 = blocks[first] / layer, bz1 = blocks[last - 1] / layer + 1;
+    BlockSelection only(nb[0], nb[1], bz0, bz1);
+    for (std::size_t i = first; i < last; ++i) {
+      const std::int64_t b = blocks[i];
+      const std::array<std::int64_t, 3> lo{b % nb[0] * 8, b / nb[0] % nb[1] * 8, b / layer * 8};
+      only.addBox(lo, {lo[0] + 7, lo[1] + 7, lo[2] + 7});
+    }
+    const Volume window = chunks.selectedWindow(bz0 * 8, bz1 * 8, only);
+    visitGrid(window, [&](const auto& grid) { measureWindow(grid, info, nb, blocks, first, last, noise); });
+    if (progress && progress->wasInterrupted(io::percentOf(static_cast<std::int64_t>(last),
+                                                            static_cast<std::int64_t>(blocks.size()))))
+      throw io::Cancelled();
+  }
 }
 
 // The sampling lattice: every stride-th block along each axis, so that at most ~65 000 blocks
@@ -222,14 +254,19 @@ NoiseModel measureNoise(ScanChunks& chunks, const ChunkPlan& plan, const LeafSta
   }
   std::vector<BlockNoise> noise(blocks.size());
   if (progress) progress->start("Measuring the noise");
-  std::size_t next = 0;
-  forEachChunkWindow(chunks, plan, 0, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
-    const std::int64_t end = chunk[1] * nb[0] * nb[1];
-    const std::size_t first = next;
-    while (next < blocks.size() && blocks[next] < end) ++next;
-    if (next > first) visitGrid(window, [&](const auto& grid) { measureWindow(grid, info, blocks, first, next, noise); });
-    if (sub && sub->wasInterrupted(100)) throw io::Cancelled();
-  });
+  if (!chunks.inMemory() && chunks.complete()) {
+    measureSelected(chunks, plan, nb, blocks, noise, progress);
+  } else {
+    std::size_t next = 0;
+    forEachChunkWindow(chunks, plan, 0, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
+      const std::int64_t end = chunk[1] * nb[0] * nb[1];
+      const std::size_t first = next;
+      while (next < blocks.size() && blocks[next] < end) ++next;
+      if (next > first)
+        visitGrid(window, [&](const auto& grid) { measureWindow(grid, info, nb, blocks, first, next, noise); });
+      if (sub && sub->wasInterrupted(100)) throw io::Cancelled();
+    });
+  }
   pool(model, blocks, noise, nb);
   if (progress) progress->end();
   return model;
