@@ -16,6 +16,8 @@
 #include "sparse/leaf_stats.h"
 #include "sparse/material_levels.h"
 #include "sparse/scan_cache.h"
+#include "sparse/vdb_file.h"
+#include "tests/test_support.h"
 
 using namespace ctvdb;
 
@@ -120,4 +122,25 @@ TEST(NoiseModel, SameForChunksAndThreads) {
   const sparse::NoiseModel serial = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
   EXPECT_EQ(serial.sigma, whole.sigma);
   EXPECT_EQ(serial.correlationVolume, whole.correlationVolume);
+}
+
+// Out of core (a .vdb read with delayed loading, which has been read through), the lattice's
+// blocks are read in windows of just those blocks, a plan's window at a time: the same model.
+TEST(NoiseModel, OutOfCoreWindowsOfTheLatticesBlocksMeasureTheSame) {
+  const Scan s = noisyCube(900, 3, 10);
+  const sparse::NoiseModel whole = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
+  ASSERT_GT(whole.measuredBlocks, 40);
+  test::TempDir dir;
+  sparse::writeVolumeVdb(s.volume, dir.file("cube.vdb"), false);
+  auto file = sparse::vdbFileChunks(dir.file("cube.vdb"));
+  ASSERT_TRUE(file->complete());
+  // A window of 20 blocks: several windows for the lattice's blocks.
+  sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), 1);
+  plan.windowBytes = 20 * sparse::windowBytesPerBlock(file->header().info());
+  const sparse::NoiseModel chunked = sparse::measureNoise(*file, plan, s.analysis.stats, s.levels);
+  EXPECT_EQ(chunked.measuredBlocks, whole.measuredBlocks);
+  EXPECT_EQ(chunked.sigma, whole.sigma);
+  EXPECT_EQ(chunked.level, whole.level);
+  EXPECT_EQ(chunked.autocorrelation, whole.autocorrelation);
+  EXPECT_EQ(chunked.tileSigma, whole.tileSigma);
 }
