@@ -290,7 +290,8 @@ std::vector<BlockRegions> regionsInBlocks(ScanChunks& chunks, const ChunkPlan& p
   const auto offsets = neighbourOffsets(connectivity26, true);
   std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
   forEachChunkWindow(chunks, plan, 0, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
-    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims);
+    // A table of the chunk's layers only (16 bytes a block of them, not of the scan, a window).
+    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims, chunk[0], chunk[1]);
     blockRegions(table, chunk[0], chunk[1], stats, classOf, offsets, blocks, sub);
   });
   return blocks;
@@ -422,7 +423,7 @@ void histogramOverChunks(ScanChunks& chunks, const ChunkPlan& plan, FeatureSize&
   const DensityBins<typename TreeT::ValueType> dbin(chunks.header().info());
   fs.histogram_.assign(65536, 0);
   forEachChunkWindow(chunks, plan, 0, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
-    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), fs.dims());
+    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), fs.dims(), chunk[0], chunk[1]);
     featureHistogram(table, chunk[0], chunk[1], fs, dbin, fs.histogram_, sub);
   });
 }
