@@ -158,11 +158,20 @@ class UnionFind {
   std::vector<std::atomic<std::uint32_t>> parent_;
 };
 
-// Phase A for the blocks of layers [bz0, bz1): regions inside each block. Needs no halo.
+// Whether phase A reads block b's voxels: its values span two classes, or it is constant (a tile
+// or the background, whose class is its value's). Else the block is one region of one class.
+template <typename ValueT>
+bool voxelsNeeded(const LeafStats& stats, const ClassOf<ValueT>& classOf, std::int64_t b) {
+  return stats.minValue[b] == stats.maxValue[b] ||
+         classOf.classOfValue(stats.minValue[b]) != classOf.classOfValue(stats.maxValue[b]);
+}
+
+// Phase A for the blocks of layers [bz0, bz1): regions inside each block. Needs no halo. `only`:
+// the blocks the window holds (null: all).
 template <typename TreeT>
 void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t bz1, const LeafStats& stats,
                   const ClassOf<typename TreeT::ValueType>& classOf, const std::vector<std::array<int, 3>>& offsets,
-                  std::vector<BlockRegions>& blocks, io::Interrupter* progress) {
+                  std::vector<BlockRegions>& blocks, const BlockSelection* only, io::Interrupter* progress) {
   using ValueT = typename TreeT::ValueType;
   const auto& dims = table.dims();
   const auto& nb = table.blocks();
@@ -180,8 +189,10 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
       BlockRegions& out = blocks[b];
       const auto& e = table.at(b);
       const std::uint8_t lo = classOf.classOfValue(stats.minValue[b]), hi = classOf.classOfValue(stats.maxValue[b]);
+      // A block left out of the window (voxelsNeeded: false) is a leaf of one class.
+      const bool leaf = e.leaf || (only && !only->contains(bc[0], bc[1], bc[2]));
       if (!e.leaf || lo == hi) {  // the exact pre-discard: one class, one node
-        out.setFirst({static_cast<std::uint32_t>(w[0] * w[1] * w[2]), e.leaf ? lo : classOf(e.value),
+        out.setFirst({static_cast<std::uint32_t>(w[0] * w[1] * w[2]), leaf ? lo : classOf(e.value),
                       static_cast<std::uint8_t>(atBorder)});
         continue;
       }
@@ -289,11 +300,26 @@ std::vector<BlockRegions> regionsInBlocks(ScanChunks& chunks, const ChunkPlan& p
   const auto& dims = chunks.header().scan().dims;
   const auto offsets = neighbourOffsets(connectivity26, true);
   std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
-  forEachChunkWindow(chunks, plan, 0, progress, [&](const auto& chunk, const Volume& window, io::Interrupter* sub) {
-    // A table of the chunk's layers only (16 bytes a block of them, not of the scan, a window).
-    const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims, chunk[0], chunk[1]);
-    blockRegions(table, chunk[0], chunk[1], stats, classOf, offsets, blocks, sub);
-  });
+  const auto& nb = stats.blocks;
+  // Out of core, a window builds only the blocks whose voxels phase A reads: those of two
+  // classes and the constant ones (tiles, which cost no leaf); a block of one class whose voxels
+  // vary needs only its statistics.
+  const auto select = [&](const std::array<std::int64_t, 2>& chunk) {
+    BlockSelection only(nb[0], nb[1], chunk[0], chunk[1]);
+    for (std::int64_t b = chunk[0] * nb[0] * nb[1]; b < chunk[1] * nb[0] * nb[1]; ++b)
+      if (voxelsNeeded(stats, classOf, b)) {
+        const std::array<std::int64_t, 3> lo{b % nb[0] * 8, b / nb[0] % nb[1] * 8, b / (nb[0] * nb[1]) * 8};
+        only.addBox(lo, {lo[0] + 7, lo[1] + 7, lo[2] + 7});
+      }
+    return only;
+  };
+  forEachSelectedChunkWindow(chunks, plan, progress, select,
+                             [&](const auto& chunk, const Volume& window, const BlockSelection* only, io::Interrupter* sub) {
+                               // A table of the chunk's layers only (16 bytes a block of them, not of the scan).
+                               const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims,
+                                                             chunk[0], chunk[1]);
+                               blockRegions(table, chunk[0], chunk[1], stats, classOf, offsets, blocks, only, sub);
+                             });
   return blocks;
 }
 

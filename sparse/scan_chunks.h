@@ -109,4 +109,29 @@ void forEachChunkWindow(ScanChunks& chunks, const ChunkPlan& plan, std::int64_t 
   }
 }
 
+// As forEachChunkWindow with no halo, for a pass that needs the voxels of some blocks only: out
+// of core, once the source has been read through, each chunk's window holds the blocks
+// select(chunk) names (a BlockSelection of the chunk's layers), and fn(chunk, window, only, sub)
+// gets that selection; in memory (or before that) the whole window, and only is null.
+template <typename Select, typename Fn>
+void forEachSelectedChunkWindow(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress, Select&& select,
+                                Fn&& fn) {
+  const VolumeInfo& info = chunks.header().info();
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  for (std::int64_t c = 0; c < count; ++c) {
+    const int lo = static_cast<int>(100 * c / count), hi = static_cast<int>(100 * (c + 1) / count);
+    io::SubProgress sub(progress, lo, hi);
+    throwIfInterrupted(sub.get(), 0);
+    const auto& chunk = plan.chunks[c];
+    const auto w = chunkWindow(info, chunk, 0);
+    if (chunks.inMemory() || !chunks.complete()) {
+      fn(chunk, chunks.window(w[0], w[1]), static_cast<const BlockSelection*>(nullptr), sub.get());
+    } else {
+      const BlockSelection only = select(chunk);
+      fn(chunk, chunks.selectedWindow(w[0], w[1], only), &only, sub.get());
+    }
+    throwIfInterrupted(sub.get(), 100);
+  }
+}
+
 }  // namespace ctvdb::sparse
