@@ -88,6 +88,21 @@ std::unique_ptr<ScanChunks> vdbFileChunks(const std::string& path);
 std::array<std::int64_t, 2> chunkWindow(const VolumeInfo& info, const std::array<std::int64_t, 2>& chunk,
                                         std::int64_t haloLayers);
 
+// Visits the plan's chunks in z order: fn(chunk, sub) with the chunk's share of `progress` (null
+// when progress is); asks `progress` before and after each chunk, and throws io::Cancelled when
+// it asks to stop.
+template <typename Fn>
+void forEachChunk(const ChunkPlan& plan, io::Interrupter* progress, Fn&& fn) {
+  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
+  for (std::int64_t c = 0; c < count; ++c) {
+    const int lo = static_cast<int>(100 * c / count), hi = static_cast<int>(100 * (c + 1) / count);
+    io::SubProgress sub(progress, lo, hi);
+    throwIfInterrupted(sub.get(), 0);
+    fn(plan.chunks[c], sub.get());
+    throwIfInterrupted(sub.get(), 100);
+  }
+}
+
 // Visits the plan's chunks in z order: fn(chunk, window, progress) with the window of the chunk
 // and `haloLayers` of halo, and the chunk's share of `progress` (null when progress is). Asks
 // `progress` before reading each window and after each chunk, and throws io::Cancelled when it
@@ -96,17 +111,10 @@ template <typename Fn>
 void forEachChunkWindow(ScanChunks& chunks, const ChunkPlan& plan, std::int64_t haloLayers, io::Interrupter* progress,
                         Fn&& fn) {
   const VolumeInfo& info = chunks.header().info();
-  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
-  for (std::int64_t c = 0; c < count; ++c) {
-    const int lo = static_cast<int>(100 * c / count), hi = static_cast<int>(100 * (c + 1) / count);
-    io::SubProgress sub(progress, lo, hi);
-    throwIfInterrupted(sub.get(), 0);
-    const auto& chunk = plan.chunks[c];
+  forEachChunk(plan, progress, [&](const std::array<std::int64_t, 2>& chunk, io::Interrupter* sub) {
     const auto w = chunkWindow(info, chunk, haloLayers);
-    const Volume window = chunks.window(w[0], w[1]);
-    fn(chunk, window, sub.get());
-    throwIfInterrupted(sub.get(), 100);
-  }
+    fn(chunk, chunks.window(w[0], w[1]), sub);
+  });
 }
 
 // As forEachChunkWindow with no halo, for a pass that needs the voxels of some blocks only: out
@@ -117,21 +125,15 @@ template <typename Select, typename Fn>
 void forEachSelectedChunkWindow(ScanChunks& chunks, const ChunkPlan& plan, io::Interrupter* progress, Select&& select,
                                 Fn&& fn) {
   const VolumeInfo& info = chunks.header().info();
-  const std::int64_t count = static_cast<std::int64_t>(plan.chunks.size());
-  for (std::int64_t c = 0; c < count; ++c) {
-    const int lo = static_cast<int>(100 * c / count), hi = static_cast<int>(100 * (c + 1) / count);
-    io::SubProgress sub(progress, lo, hi);
-    throwIfInterrupted(sub.get(), 0);
-    const auto& chunk = plan.chunks[c];
+  forEachChunk(plan, progress, [&](const std::array<std::int64_t, 2>& chunk, io::Interrupter* sub) {
     const auto w = chunkWindow(info, chunk, 0);
     if (chunks.inMemory() || !chunks.complete()) {
-      fn(chunk, chunks.window(w[0], w[1]), static_cast<const BlockSelection*>(nullptr), sub.get());
+      fn(chunk, chunks.window(w[0], w[1]), static_cast<const BlockSelection*>(nullptr), sub);
     } else {
       const BlockSelection only = select(chunk);
-      fn(chunk, chunks.selectedWindow(w[0], w[1], only), &only, sub.get());
+      fn(chunk, chunks.selectedWindow(w[0], w[1], only), &only, sub);
     }
-    throwIfInterrupted(sub.get(), 100);
-  }
+  });
 }
 
 }  // namespace ctvdb::sparse
