@@ -28,6 +28,14 @@ class BlockSelection {
           s = 1;
         }
   }
+  // Selects block b of the scan (its index, x fastest), within the layers.
+  void addBlock(std::int64_t b) {
+    const std::int64_t bz = b / (nbx_ * nby_);
+    if (bz < bz0_ || bz >= bz1_) return;
+    std::uint8_t& s = selected_[static_cast<std::size_t>(b - bz0_ * nbx_ * nby_)];
+    count_ += s == 0;
+    s = 1;
+  }
   bool contains(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
     if (bz < bz0_ || bz >= bz1_ || bx < 0 || by < 0 || bx >= nbx_ || by >= nby_) return false;
     return selected_[static_cast<std::size_t>(((bz - bz0_) * nby_ + by) * nbx_ + bx)] != 0;

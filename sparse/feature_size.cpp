@@ -307,10 +307,7 @@ std::vector<BlockRegions> regionsInBlocks(ScanChunks& chunks, const ChunkPlan& p
   const auto select = [&](const std::array<std::int64_t, 2>& chunk) {
     BlockSelection only(nb[0], nb[1], chunk[0], chunk[1]);
     for (std::int64_t b = chunk[0] * nb[0] * nb[1]; b < chunk[1] * nb[0] * nb[1]; ++b)
-      if (voxelsNeeded(stats, classOf, b)) {
-        const std::array<std::int64_t, 3> lo{b % nb[0] * 8, b / nb[0] % nb[1] * 8, b / (nb[0] * nb[1]) * 8};
-        only.addBox(lo, {lo[0] + 7, lo[1] + 7, lo[2] + 7});
-      }
+      if (voxelsNeeded(stats, classOf, b)) only.addBlock(b);
     return only;
   };
   forEachSelectedChunkWindow(chunks, plan, progress, select,

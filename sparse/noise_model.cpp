@@ -132,11 +132,7 @@ void measureSelected(ScanChunks& chunks, const ChunkPlan& plan, const std::array
     const std::size_t last = std::min(blocks.size(), first + perWindow);
     const std::int64_t bz0 = blocks[first] / layer, bz1 = blocks[last - 1] / layer + 1;
     BlockSelection only(nb[0], nb[1], bz0, bz1);
-    for (std::size_t i = first; i < last; ++i) {
-      const std::int64_t b = blocks[i];
-      const std::array<std::int64_t, 3> lo{b % nb[0] * 8, b / nb[0] % nb[1] * 8, b / layer * 8};
-      only.addBox(lo, {lo[0] + 7, lo[1] + 7, lo[2] + 7});
-    }
+    for (std::size_t i = first; i < last; ++i) only.addBlock(blocks[i]);
     const Volume window = chunks.selectedWindow(bz0 * 8, bz1 * 8, only);
     visitGrid(window, [&](const auto& grid) { measureWindow(grid, info, nb, blocks, first, last, noise); });
     if (progress && progress->wasInterrupted(io::percentOf(static_cast<std::int64_t>(last),

@@ -428,6 +428,12 @@ TEST(Chunked, SelectedWindowsHoldTheSelectedBlocksOnly) {
   only.addBox({10, 20, 30}, {25, 33, 41});      // blocks x 1..3, y 2..4, z 3..5
   only.addBox({80, 0, 56}, {89, 7, 63});        // x 10..11, y 0, z 7
   EXPECT_EQ(only.count(), 3 * 3 * 3 + 2);
+  sparse::BlockSelection byIndex(12, 11, 3, 8);
+  byIndex.addBlock((5 * 11 + 4) * 12 + 3);  // block (3, 4, 5)
+  byIndex.addBlock((5 * 11 + 4) * 12 + 3);  // again: counted once
+  byIndex.addBlock((2 * 11 + 4) * 12 + 3);  // below the layers: left out
+  EXPECT_EQ(byIndex.count(), 1);
+  EXPECT_TRUE(byIndex.contains(3, 4, 5));
   EXPECT_TRUE(only.contains(3, 4, 5));
   EXPECT_FALSE(only.contains(3, 4, 6));
   EXPECT_FALSE(only.contains(1, 2, 2));  // below the selection's layers
