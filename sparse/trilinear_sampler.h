@@ -4,9 +4,12 @@
 // along each axis, divided by twice the spacing (world units). At integer positions both equal the
 // voxel's value and the central-difference gradient of sparse/block_gradient.h exactly.
 // One sample gathers the 4x4x4 voxels around the position once and evaluates all 7 samples from it.
+// The same rows give the same bits wherever they come from (sparse/sample_window.h holds them too).
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 #include "sparse/block_gradient.h"
 #include "sparse/block_table.h"
@@ -20,30 +23,57 @@ struct TrilinearSample {
   double magnitude() const { return std::sqrt(magnitude2); }
 };
 
-// The sample from the 4x4x4 voxels v(i, j, k) (index base-1 .. base+2 per axis) at fraction f of
-// the cell [base, base+1]^3. A central difference of trilinear samples one voxel apart is the
-// trilinear weighting of the voxel differences, which is how it is evaluated here.
-template <typename V>
-inline TrilinearSample trilinearFromCube(V&& v, const double (&f)[3], const GradientScale& scale) {
-  const double wx0 = 1.0 - f[0], wx1 = f[0], wy0 = 1.0 - f[1], wy1 = f[1], wz0 = 1.0 - f[2], wz1 = f[2];
-  // Along z first: z-interpolated values of the rows (i, j), and their z differences.
-  double zr[4][4];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      if ((i == 1 || i == 2) || (j == 1 || j == 2)) zr[i][j] = wz0 * v(i, j, 1) + wz1 * v(i, j, 2);
-  double dz[2][2];
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      dz[i][j] = wz0 * (v(i + 1, j + 1, 2) - v(i + 1, j + 1, 0)) + wz1 * (v(i + 1, j + 1, 3) - v(i + 1, j + 1, 1));
-  auto bilinear = [&](double a00, double a01, double a10, double a11) {
-    return wx0 * (wy0 * a00 + wy1 * a01) + wx1 * (wy0 * a10 + wy1 * a11);
+// Two doubles side by side (GCC/Clang vector extension). Its arithmetic is lane by lane IEEE
+// arithmetic, the same operations as scalar code on each lane, so the same bits.
+using DoublePair = double __attribute__((vector_size(16)));
+
+// Voxels p[0], p[1] as a DoublePair (float and double rows; converting a float is exact).
+template <typename T>
+inline DoublePair loadPair(const T* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    DoublePair r;
+    std::memcpy(&r, p, sizeof r);
+    return r;
+  } else {
+    using FloatPair = float __attribute__((vector_size(8)));
+    FloatPair f;
+    std::memcpy(&f, p, sizeof f);
+    return __builtin_convertvector(f, DoublePair);
+  }
+}
+
+// The sample from the 4x4x4 voxels around a position (indices base-1 .. base+2 per axis) at
+// fraction f of the cell [base, base+1]^3. rows(i, k) points at the 4 voxels j = 0..3 of (i, k),
+// side by side. Along z first: the z-interpolated values zr(i, j) of the rows and their z
+// differences; then bilinear in x and y (y inner). A central difference of trilinear samples one
+// voxel apart is the trilinear weighting of the voxel differences, which is how it is evaluated.
+// Pairs of y neighbours are computed side by side (DoublePair), each lane as scalar code would.
+template <typename Rows>
+inline TrilinearSample trilinearFromRows(Rows&& rows, const double (&f)[3], const GradientScale& scale) {
+  const DoublePair wx0 = {1.0 - f[0], 1.0 - f[0]}, wx1 = {f[0], f[0]};
+  const DoublePair wy = {1.0 - f[1], f[1]}, wz0 = {1.0 - f[2], 1.0 - f[2]}, wz1 = {f[2], f[2]};
+  auto zAt = [&](int i, int j) { return wz0 * loadPair(rows(i, 1) + j) + wz1 * loadPair(rows(i, 2) + j); };
+  // zr(i, 0..1) and zr(i, 2..3) for the inner i = 1, 2; zr(i, 1..2) for every i.
+  const DoublePair low[2] = {zAt(1, 0), zAt(2, 0)}, high[2] = {zAt(1, 2), zAt(2, 2)};
+  const DoublePair mid[4] = {zAt(0, 1), __builtin_shufflevector(low[0], high[0], 1, 2),
+                             __builtin_shufflevector(low[1], high[1], 1, 2), zAt(3, 1)};
+  // The z differences of the inner rows (i, j = 1..2).
+  auto dzAt = [&](int i) {
+    return wz0 * (loadPair(rows(i, 2) + 1) - loadPair(rows(i, 0) + 1)) + wz1 * (loadPair(rows(i, 3) + 1) - loadPair(rows(i, 1) + 1));
   };
+  // (wy0 a0 + wy1 a1, wy0 b0 + wy1 b1): the y interpolation of two pairs at once.
+  auto alongY = [&](DoublePair a, DoublePair b) {
+    const DoublePair p = a * wy, q = b * wy;
+    return __builtin_shufflevector(p, q, 0, 2) + __builtin_shufflevector(p, q, 1, 3);
+  };
+  // Two bilinear values at once: wx0 * (wy0 a00 + wy1 a01) + wx1 * (wy0 a10 + wy1 a11) on each lane,
+  // with (a00, a01) from the first row i and (a10, a11) from the second.
+  auto bilinear = [&](DoublePair first, DoublePair second) { return wx0 * first + wx1 * second; };
+  const DoublePair valueAndX = bilinear(alongY(mid[1], mid[2] - mid[0]), alongY(mid[2], mid[3] - mid[1]));
+  const DoublePair yAndZ = bilinear(alongY(high[0] - low[0], dzAt(1)), alongY(high[1] - low[1], dzAt(2)));
   TrilinearSample out;
-  out.value = bilinear(zr[1][1], zr[1][2], zr[2][1], zr[2][2]);
-  const double d[3] = {
-      bilinear(zr[2][1] - zr[0][1], zr[2][2] - zr[0][2], zr[3][1] - zr[1][1], zr[3][2] - zr[1][2]),
-      bilinear(zr[1][2] - zr[1][0], zr[1][3] - zr[1][1], zr[2][2] - zr[2][0], zr[2][3] - zr[2][1]),
-      bilinear(dz[0][0], dz[0][1], dz[1][0], dz[1][1])};
+  out.value = valueAndX[0];
+  const double d[3] = {valueAndX[1], yAndZ[0], yAndZ[1]};
   for (int a = 0; a < 3; ++a) out.gradient[a] = scale.exactReciprocal ? d[a] * scale.reciprocal[a] : d[a] / scale.twice[a];
   out.magnitude2 = out.gradient[0] * out.gradient[0] + out.gradient[1] * out.gradient[1] + out.gradient[2] * out.gradient[2];
   return out;
@@ -90,15 +120,15 @@ class TrilinearSampler {
           ptr[sx][sy][sz] = e.leaf ? e.leaf->buffer().data() : &e.value;
           mask[sx][sy][sz] = e.leaf ? kLeafVoxels - 1 : 0;
         }
-    double v[4][4][4];
+    double v[4][4][4];  // [i][k][j]: the rows along y side by side
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k) {
           const int sx = slot[0][i], sy = slot[1][j], sz = slot[2][k];
           const int off = leafOffset(local[0][i], local[1][j], local[2][k]);
-          v[i][j][k] = static_cast<double>(ptr[sx][sy][sz][off & mask[sx][sy][sz]]);
+          v[i][k][j] = static_cast<double>(ptr[sx][sy][sz][off & mask[sx][sy][sz]]);
         }
-    return trilinearFromCube([&](int i, int j, int k) { return v[i][j][k]; }, f, scale_);
+    return trilinearFromRows([&](int i, int k) { return v[i][k]; }, f, scale_);
   }
 
  private:
