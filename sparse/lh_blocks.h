@@ -34,6 +34,24 @@ ValueT toStored(double x) {
   }
 }
 
+// One trace along sign * gradient from a voxel, as the Tracer steps it.
+struct Trace {
+  double pos[3] = {0.0, 0.0, 0.0}, g[3] = {0.0, 0.0, 0.0};
+  double bestMag2 = 0.0, bestValue = 0.0;  // the lowest-gradient sample so far (the start included)
+  double sign = 1.0;
+  double result = 0.0;  // the density (stored units) where the trace ended
+  bool done = false, limited = false;
+
+  Trace() = default;
+  Trace(const double p[3], const double g0[3], double mag0, double v0, double s)
+      : pos{p[0], p[1], p[2]}, g{g0[0], g0[1], g0[2]}, bestMag2(mag0 * mag0), bestValue(v0), sign(s) {}
+  // Ends at the lowest-gradient sample so far: the step limit, the edge, or no direction left.
+  void endLimited() {
+    result = bestValue;
+    limited = done = true;
+  }
+};
+
 template <typename TreeT>
 class Tracer {
  public:
@@ -46,48 +64,99 @@ class Tracer {
     }
   }
 
-  // The density (stored units) where the trace from p along sign * gradient ends. Samples come
-  // from `window` where it holds them (the same values), else from the block table.
-  double trace(const double p[3], const double g0[3], double mag0, double v0, double sign, const SampleWindow<TreeT>& window,
-               bool* limited) const {
-    double pos[3] = {p[0], p[1], p[2]}, g[3] = {g0[0], g0[1], g0[2]};
-    double bestMag2 = mag0 * mag0, bestValue = v0;
-    for (int s = 0; s < maxSteps_; ++s) {
-      // The world gradient direction in index space, normalised there.
-      double d[3], n2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        d[a] = g[a] * invSpacing_[a];
-        n2 += d[a] * d[a];
-      }
-      const double n = std::sqrt(n2);
-      if (!(n > 0.0) || !std::isfinite(n)) break;
-      const double k = sign * step_ / n;
-      double next[3];
-      for (int a = 0; a < 3; ++a) {
-        next[a] = pos[a] + k * d[a];
-        if (!(next[a] >= 0.0 && next[a] <= hi_[a])) {  // the edge: the lowest-gradient sample so far
-          *limited = true;
-          return bestValue;
-        }
-      }
-      TrilinearSample t;
-      if (!window.sample(next[0], next[1], next[2], scale_, &t)) t = sampler_.sample(next[0], next[1], next[2]);
-      // |g| < threshold, compared squared.
-      if (t.magnitude2 < threshold2_ || t.magnitude2 == 0.0) return t.value;
-      if (t.magnitude2 < bestMag2) {
-        bestMag2 = t.magnitude2;
-        bestValue = t.value;
-      }
-      for (int a = 0; a < 3; ++a) {
-        pos[a] = next[a];
-        g[a] = t.gradient[a];
+  // Steps the traces until each has ended, kLanes side by side: when one ends, the next waiting
+  // trace takes its place. Every trace takes exactly the steps it would take alone. Each phase of
+  // a step (advance, sample, settle) runs for all lanes in turn, so the core overlaps the lanes'
+  // long dependency chains (sample -> gradient -> normalised step -> sample).
+  template <int N>
+  void run(Trace (&traces)[N], const SampleWindow<TreeT>& window) const {
+    Trace* lane[kLanes] = {};
+    int steps[kLanes] = {}, waiting = 0, active = 0;
+    auto refill = [&](int l) {
+      active -= lane[l] != nullptr;
+      lane[l] = nullptr;
+      steps[l] = 0;
+      for (; waiting < N && !lane[l]; ++waiting)
+        if (!traces[waiting].done) lane[l] = &traces[waiting];
+      active += lane[l] != nullptr;
+    };
+    for (int l = 0; l < kLanes; ++l) refill(l);
+    while (active > 0) {
+      double next[kLanes][3];
+      bool moved[kLanes];
+      TrilinearSample x[kLanes];
+      for (int l = 0; l < kLanes; ++l) moved[l] = lane[l] && advance(*lane[l], next[l]);
+      for (int l = 0; l < kLanes; ++l)
+        if (moved[l]) x[l] = sample(next[l], window);
+      for (int l = 0; l < kLanes; ++l) {
+        if (!lane[l]) continue;
+        const bool goesOn = moved[l] && settle(*lane[l], next[l], x[l]) && !atLimit(*lane[l], ++steps[l]);
+        if (!goesOn) refill(l);
       }
     }
-    *limited = true;  // the step limit
-    return bestValue;
   }
 
  private:
+  static constexpr int kLanes = 3;
+
+  // The position of trace t's next sample; false (and t ended) when it has no direction left or
+  // the step would leave the scan.
+  bool advance(Trace& t, double (&next)[3]) const {
+    // The world gradient direction in index space, normalised there.
+    double d[3], n2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      d[a] = t.g[a] * invSpacing_[a];
+      n2 += d[a] * d[a];
+    }
+    const double n = std::sqrt(n2);
+    if (!(n > 0.0) || !std::isfinite(n)) {
+      t.endLimited();
+      return false;
+    }
+    const double k = t.sign * step_ / n;
+    for (int a = 0; a < 3; ++a) {
+      next[a] = t.pos[a] + k * d[a];
+      if (!(next[a] >= 0.0 && next[a] <= hi_[a])) {  // the edge
+        t.endLimited();
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // The sample at p: from `window` where it holds it (the same values), else from the block table.
+  TrilinearSample sample(const double (&p)[3], const SampleWindow<TreeT>& window) const {
+    TrilinearSample x;
+    if (!window.sample(p[0], p[1], p[2], scale_, &x)) x = sampler_.sample(p[0], p[1], p[2]);
+    return x;
+  }
+
+  // Trace t moves to `next`, where sample x was taken; false (and t ended) at a homogeneous sample.
+  bool settle(Trace& t, const double (&next)[3], const TrilinearSample& x) const {
+    // |g| < threshold, compared squared.
+    if (x.magnitude2 < threshold2_ || x.magnitude2 == 0.0) {
+      t.result = x.value;
+      t.done = true;
+      return false;
+    }
+    if (x.magnitude2 < t.bestMag2) {
+      t.bestMag2 = x.magnitude2;
+      t.bestValue = x.value;
+    }
+    for (int a = 0; a < 3; ++a) {
+      t.pos[a] = next[a];
+      t.g[a] = x.gradient[a];
+    }
+    return true;
+  }
+
+  // True (and t ended) when trace t has taken the most steps it may.
+  bool atLimit(Trace& t, int steps) const {
+    if (steps < maxSteps_) return false;
+    t.endLimited();
+    return true;
+  }
+
   TrilinearSampler<TreeT> sampler_;
   GradientScale scale_;
   double threshold2_, step_;
@@ -133,11 +202,11 @@ class BlockLh {
   // whether a value differs from the block's constant (for a block that is not a leaf).
   bool trace(std::int64_t i, LocalCounts& counts, SampleWindow<TreeT>& window, ValueT* first, ValueT* second) const {
     const auto b = table_.coords(i);
-    const ValueT constant = table_.at(i).value;
     PaddedBlock<W> p;
     gatherPadded(table_, b[0], b[1], b[2], p);
     constexpr int sx = PaddedBlock<W>::kSide * PaddedBlock<W>::kSide, sy = PaddedBlock<W>::kSide;
-    bool changed = false, windowReady = false;
+    Boundary group(table_.at(i).value);
+    bool windowReady = false;
     for (int x = 1; x <= p.extent[0]; ++x)
       for (int y = 1; y <= p.extent[1]; ++y) {
         const W* c = &p.v[PaddedBlock<W>::at(x, y, 0)];
@@ -161,27 +230,55 @@ class BlockLh {
           }
           const double pos[3] = {static_cast<double>(b[0] * kLeafDim + x - 1), static_cast<double>(b[1] * kLeafDim + y - 1),
                                  static_cast<double>(b[2] * kLeafDim + z - 1)};
-          const auto pair = tracePair(pos, g, mag, static_cast<double>(c[z]), window, counts);
-          first[idx] = pair[0];
-          second[idx] = pair[1];
-          changed = changed || !(pair[0] == constant) || !(pair[1] == constant);
-          counts.histogram[static_cast<std::size_t>(bins_(pair[1])) * 256 + bins_(pair[0])]++;
+          if (group.add(idx, pos, g, mag, static_cast<double>(c[z]))) traceGroup(group, window, counts, first, second);
         }
       }
-    return changed;
+    traceGroup(group, window, counts, first, second);
+    return group.changed;
   }
 
  private:
-  // Both traces from a boundary voxel, mirrored: the first value is the voxel's own side.
-  std::array<ValueT, 2> tracePair(const double pos[3], const double g[3], double mag, double v, const SampleWindow<TreeT>& window,
-                                  LocalCounts& counts) const {
-    bool limHigh = false, limLow = false;
-    const double high = tracer_.trace(pos, g, mag, v, +1.0, window, &limHigh);
-    const double low = tracer_.trace(pos, g, mag, v, -1.0, window, &limLow);
-    counts.traced++;
-    counts.limited += int(limHigh) + int(limLow);
-    const bool lowSide = v < 0.5 * (low + high);
-    return {toStored<ValueT>(lowSide ? low : high), toStored<ValueT>(lowSide ? high : low)};
+  // The boundary voxels of a block waiting to be traced, kGroup at a time: the two traces of
+  // each, stepped side by side (Tracer::run).
+  static constexpr int kGroup = 16;
+  struct Boundary {
+    explicit Boundary(ValueT c) : constant(c) {}
+    // Adds a voxel; true when the group is full.
+    bool add(int idx, const double pos[3], const double g[3], double mag, double v) {
+      index[count] = idx;
+      value[count] = v;
+      traces[2 * count] = Trace(pos, g, mag, v, +1.0);
+      traces[2 * count + 1] = Trace(pos, g, mag, v, -1.0);
+      return ++count == kGroup;
+    }
+    ValueT constant;
+    bool changed = false;
+    int count = 0;
+    int index[kGroup];
+    double value[kGroup];
+    Trace traces[2 * kGroup] = {};  // + and - of each voxel; unused ones are done
+  };
+
+  // Traces the group's voxels and stores their pairs, mirrored (the first value is the voxel's own
+  // side); empties the group.
+  void traceGroup(Boundary& group, const SampleWindow<TreeT>& window, LocalCounts& counts, ValueT* first, ValueT* second) const {
+    if (group.count == 0) return;
+    for (int k = 2 * group.count; k < 2 * kGroup; ++k) group.traces[k].done = true;
+    tracer_.run(group.traces, window);
+    for (int k = 0; k < group.count; ++k) {
+      const Trace& high = group.traces[2 * k];
+      const Trace& low = group.traces[2 * k + 1];
+      counts.traced++;
+      counts.limited += int(high.limited) + int(low.limited);
+      const bool lowSide = group.value[k] < 0.5 * (low.result + high.result);
+      const ValueT f = toStored<ValueT>(lowSide ? low.result : high.result);
+      const ValueT sc = toStored<ValueT>(lowSide ? high.result : low.result);
+      first[group.index[k]] = f;
+      second[group.index[k]] = sc;
+      group.changed = group.changed || !(f == group.constant) || !(sc == group.constant);
+      counts.histogram[static_cast<std::size_t>(bins_(sc)) * 256 + bins_(f)]++;
+    }
+    group.count = 0;
   }
 
   const BlockTable<TreeT>& table_;

@@ -19,6 +19,8 @@
 #include "sparse/histogram.h"
 #include "sparse/ingest.h"
 #include "sparse/leaf_stats.h"
+#include "sparse/trilinear_sampler.h"
+#include "sparse/volume_grid.h"
 #include "tests/test_support.h"
 
 using namespace ctvdb;
@@ -256,6 +258,85 @@ TEST(Lh, IdenticalForAnyThreadCount) {
   ASSERT_GT(runs[0].tracedVoxels(), 0);
   expectIdentical(s, runs[0], runs[1]);
   expectIdentical(s, runs[0], runs[2]);
+}
+
+namespace {
+
+// One trace as sparse/lh.h defines it, taken alone, one sample after the other from the block
+// table's TrilinearSampler (stored units, spacing 1).
+double plainTrace(const sparse::TrilinearSampler<sparse::UInt16Tree>& sampler, const std::array<std::int64_t, 3>& dims,
+                  std::array<double, 3> p, std::array<double, 3> g, double v, double sign, double threshold,
+                  const sparse::LhOptions& o, bool* limited) {
+  double bestMag2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2], best = v;
+  *limited = true;
+  for (int s = 0; s < o.maxSteps; ++s) {
+    const double n = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!(n > 0.0)) return best;
+    for (int a = 0; a < 3; ++a) {
+      p[a] += sign * o.stepSize / n * g[a];
+      if (!(p[a] >= 0.0 && p[a] <= static_cast<double>(dims[a] - 1))) return best;
+    }
+    const sparse::TrilinearSample t = sampler.sample(p[0], p[1], p[2]);
+    if (t.magnitude2 < threshold * threshold || t.magnitude2 == 0.0) {
+      *limited = false;
+      return t.value;
+    }
+    if (t.magnitude2 < bestMag2) {
+      bestMag2 = t.magnitude2;
+      best = t.value;
+    }
+    g = {t.gradient[0], t.gradient[1], t.gradient[2]};
+  }
+  return best;
+}
+
+}  // namespace
+
+// The block tracer (traces side by side, samples from a dense window, windows that keep their
+// columns from one block to the next) gives every voxel exactly the pair that traces taken one by
+// one from the block table give: interior and border blocks, a scan of partial blocks, a short
+// step limit that many traces reach.
+TEST(Lh, EveryVoxelEqualsItsTracesTakenOneByOne) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 900.0);
+  const Scan s = makeScan({45, 38, 29}, [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const double v = kOutside + (kInside - kOutside) * 0.5 * std::erfc(sphereDistance(x, y, z) / (kSigma * std::sqrt(2.0)));
+    return std::clamp(v + (y > 20 ? noise(rng) : 0.0), 0.0, 65535.0);
+  });
+  const sparse::Volume volume = s.volume();
+  ASSERT_EQ(volume.info().scale, 1.0);
+  ASSERT_EQ(volume.info().offset, 0.0);
+  sparse::LhOptions o;
+  o.stepSize = 0.7;
+  o.maxSteps = 5;
+  const sparse::LhVolume lh = sparse::computeLh(volume, o);
+  const auto& grid = static_cast<const sparse::UInt16Grid&>(*volume.impl().grid);
+  const sparse::BlockTable<sparse::UInt16Tree> table(grid.tree(), s.info.dims);
+  const sparse::TrilinearSampler<sparse::UInt16Tree> sampler(table, sparse::GradientScale(s.info.spacing));
+  std::int64_t traced = 0, limited = 0;
+  forEachVoxel(s.info, [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const double v = s.at(x, y, z);
+    const std::array<double, 3> g = {(s.at(x + 1, y, z) - s.at(x - 1, y, z)) * 0.5, (s.at(x, y + 1, z) - s.at(x, y - 1, z)) * 0.5,
+                                     (s.at(x, y, z + 1) - s.at(x, y, z - 1)) * 0.5};
+    double want[2] = {v, v};
+    if (std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) >= lh.threshold()) {
+      const std::array<double, 3> p = {double(x), double(y), double(z)};
+      bool limHigh = false, limLow = false;
+      const double high = plainTrace(sampler, s.info.dims, p, g, v, +1.0, lh.threshold(), o, &limHigh);
+      const double low = plainTrace(sampler, s.info.dims, p, g, v, -1.0, lh.threshold(), o, &limLow);
+      const bool lowSide = v < 0.5 * (low + high);
+      want[0] = std::clamp(std::round(lowSide ? low : high), 0.0, 65535.0);
+      want[1] = std::clamp(std::round(lowSide ? high : low), 0.0, 65535.0);
+      ++traced;
+      limited += int(limHigh) + int(limLow);
+    }
+    ASSERT_EQ(lh.first(x, y, z), want[0]) << x << "," << y << "," << z;
+    ASSERT_EQ(lh.second(x, y, z), want[1]) << x << "," << y << "," << z;
+  });
+  EXPECT_EQ(lh.tracedVoxels(), traced);
+  EXPECT_EQ(lh.limitedTraces(), limited);
+  EXPECT_GT(traced, 3000);
+  EXPECT_GT(limited, 500);
 }
 
 TEST(Lh, ErrorAgainstItselfIsZeroAndAgainstACoarseRunSmall) {
