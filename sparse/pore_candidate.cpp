@@ -25,34 +25,45 @@ constexpr int kMinInterior = 8;     // voxels of interior for a pore's own gas l
 
 using Voxel = std::array<std::int32_t, 3>;
 
-// Chebyshev distances (26-neighbour steps) from `from`, up to maxDistance; kFar beyond.
+// Chebyshev distances (26-neighbour steps) from `from`, up to maxDistance; kFar beyond. Stepped
+// on a copy of the window padded by one voxel whose border is never entered (it is not kFar):
+// the loop has no bounds tests and no divisions.
 std::vector<std::uint8_t> chebyshevDistance(const CandidateWindow& w, const std::vector<Voxel>& from, int maxDistance) {
-  std::vector<std::uint8_t> dist(w.values.size(), kFar);
+  const std::int64_t sx = w.size[0], sy = w.size[1], sz = w.size[2];
+  const std::int64_t px = sx + 2, py = sy + 2, pz = sz + 2;
+  constexpr std::uint8_t kBorder = 0xFE;
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(px * py * pz), kBorder);
+  auto paddedIndex = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return ((z + 1) * py + (y + 1)) * px + (x + 1); };
+  for (std::int64_t z = 0; z < sz; ++z)
+    for (std::int64_t y = 0; y < sy; ++y) std::fill_n(padded.begin() + paddedIndex(0, y, z), sx, kFar);
+  std::int64_t offsets[26];
+  int n = 0;
+  for (std::int64_t dz = -1; dz <= 1; ++dz)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        if (dx != 0 || dy != 0 || dz != 0) offsets[n++] = (dz * py + dy) * px + dx;
   std::vector<std::int64_t> frontier, next;
   for (const auto& v : from) {
-    const std::int64_t i = w.index(v[0], v[1], v[2]);
-    if (dist[i] == 0) continue;
-    dist[i] = 0;
+    const std::int64_t i = paddedIndex(v[0] - w.origin[0], v[1] - w.origin[1], v[2] - w.origin[2]);
+    if (padded[i] == 0) continue;
+    padded[i] = 0;
     frontier.push_back(i);
   }
-  const std::int64_t sx = w.size[0], sy = w.size[1], sz = w.size[2];
   for (int d = 1; d <= maxDistance && !frontier.empty(); ++d) {
     next.clear();
-    for (const std::int64_t i : frontier) {
-      const std::int64_t x = i % sx, y = (i / sx) % sy, z = i / (sx * sy);
-      for (std::int64_t dz = -1; dz <= 1; ++dz)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dx = -1; dx <= 1; ++dx) {
-            const std::int64_t qx = x + dx, qy = y + dy, qz = z + dz;
-            if (qx < 0 || qy < 0 || qz < 0 || qx >= sx || qy >= sy || qz >= sz) continue;
-            const std::int64_t q = (qz * sy + qy) * sx + qx;
-            if (dist[q] != kFar) continue;
-            dist[q] = static_cast<std::uint8_t>(d);
-            next.push_back(q);
-          }
-    }
+    for (const std::int64_t i : frontier)
+      for (const std::int64_t o : offsets) {
+        const std::int64_t q = i + o;
+        if (padded[q] != kFar) continue;
+        padded[q] = static_cast<std::uint8_t>(d);
+        next.push_back(q);
+      }
     std::swap(frontier, next);
   }
+  std::vector<std::uint8_t> dist(w.values.size());
+  for (std::int64_t z = 0; z < sz; ++z)
+    for (std::int64_t y = 0; y < sy; ++y)
+      std::copy_n(padded.begin() + paddedIndex(0, y, z), sx, dist.begin() + (z * sy + y) * sx);
   return dist;
 }
 
