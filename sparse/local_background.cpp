@@ -11,7 +11,8 @@ namespace {
 constexpr int kMinLinear = 12;     // samples for a plane
 constexpr int kMinQuadratic = 40;  // samples for a quadric
 
-// The polynomial's terms at a point in the fit's normalised coordinates.
+// The polynomial's terms at a point in the fit's normalised coordinates (operator() in the
+// header evaluates them in this order).
 void basis(double u, double v, double w, int terms, double* out) {
   out[0] = 1;
   if (terms == 1) return;
@@ -85,14 +86,6 @@ LocalBackground LocalBackground::fit(const std::vector<BackgroundSample>& sample
     if (kept == n || kept < (b.terms_ == 10 ? kMinQuadratic : kMinLinear)) break;
   }
   return b;
-}
-
-double LocalBackground::operator()(double x, double y, double z) const {
-  double t[10];
-  basis((x - centre_[0]) * scale_, (y - centre_[1]) * scale_, (z - centre_[2]) * scale_, terms_, t);
-  double v = 0;
-  for (int k = 0; k < terms_; ++k) v += coefficients_[k] * t[k];
-  return v;
 }
 
 }  // namespace ctvdb::sparse

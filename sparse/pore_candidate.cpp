@@ -25,6 +25,15 @@ constexpr int kMinInterior = 8;     // voxels of interior for a pore's own gas l
 
 using Voxel = std::array<std::int32_t, 3>;
 
+// Calls f(i, x, y, z) for every voxel of the window: i its index, (x, y, z) its scan position.
+template <typename F>
+void forEachWindowVoxel(const CandidateWindow& w, F&& f) {
+  std::int64_t i = 0;
+  for (std::int64_t z = w.origin[2]; z < w.origin[2] + w.size[2]; ++z)
+    for (std::int64_t y = w.origin[1]; y < w.origin[1] + w.size[1]; ++y)
+      for (std::int64_t x = w.origin[0]; x < w.origin[0] + w.size[0]; ++x) f(i++, x, y, z);
+}
+
 // Chebyshev distances (26-neighbour steps) from `from`, up to maxDistance; kFar beyond. Stepped
 // on a copy of the window padded by one voxel whose border is never entered (it is not kFar):
 // the loop has no bounds tests and no divisions.
@@ -102,15 +111,18 @@ double ringCorrelationVolume(const CandidateWindow& w, const std::vector<double>
                              const std::vector<std::int64_t>& at, double sigma) {
   if (!(sigma > 0)) return 1.0;
   const std::int64_t stride[3] = {1, w.size[0], w.size[0] * w.size[1]};
+  std::vector<std::array<std::int64_t, 3>> coords(at.size());  // window coordinates of `at`
+  for (std::size_t k = 0; k < at.size(); ++k)
+    coords[k] = {at[k] % w.size[0], (at[k] / w.size[0]) % w.size[1], at[k] / stride[2]};
   double volume = 1.0;
   for (int a = 0; a < 3; ++a) {
     double sum = 0;
     for (int lag = 1; lag <= 2; ++lag) {
       double products = 0;
       std::int64_t pairs = 0;
-      for (const std::int64_t i : at) {
-        const std::int64_t c = a == 0 ? i % w.size[0] : (a == 1 ? (i / w.size[0]) % w.size[1] : i / stride[2]);
-        if (c + lag >= w.size[a] || std::isnan(residual[i + lag * stride[a]])) continue;
+      for (std::size_t k = 0; k < at.size(); ++k) {
+        const std::int64_t i = at[k];
+        if (coords[k][a] + lag >= w.size[a] || std::isnan(residual[i + lag * stride[a]])) continue;
         products += residual[i] * residual[i + lag * stride[a]];
         ++pairs;
       }
@@ -125,23 +137,16 @@ RingFit fitBackground(const CandidateWindow& w, const std::vector<Voxel>& seed, 
                       double fallback) {
   RingFit out;
   std::vector<BackgroundSample> ring;
-  const std::int64_t sx = w.size[0], sy = w.size[1];
-  auto coords = [&](std::size_t i) {
-    const std::int64_t k = static_cast<std::int64_t>(i);
-    return std::array<double, 3>{double(w.origin[0] + k % sx), double(w.origin[1] + (k / sx) % sy),
-                                 double(w.origin[2] + k / (sx * sy))};
-  };
-  auto inRing = [&](std::size_t i) {
+  auto inRing = [&](std::int64_t i) {
     return distSeed[i] >= kRingMin && distSeed[i] <= kRingMax &&
            (w.role[i] == VoxelRole::Material || w.role[i] == VoxelRole::Boundary);
   };
   std::vector<std::int64_t> ringAt;
-  for (std::size_t i = 0; i < w.values.size(); ++i)
-    if (inRing(i)) {
-      const auto c = coords(i);
-      ring.push_back({c[0], c[1], c[2], w.values[i]});
-      ringAt.push_back(static_cast<std::int64_t>(i));
-    }
+  forEachWindowVoxel(w, [&](std::int64_t i, std::int64_t x, std::int64_t y, std::int64_t z) {
+    if (!inRing(i)) return;
+    ring.push_back({double(x), double(y), double(z), w.values[i]});
+    ringAt.push_back(i);
+  });
   std::array<double, 3> centre{0, 0, 0};
   for (const auto& v : seed)
     for (int a = 0; a < 3; ++a) centre[a] += v[a];
@@ -150,19 +155,16 @@ RingFit fitBackground(const CandidateWindow& w, const std::vector<Voxel>& seed, 
   if (ring.empty()) return out;
   std::vector<double> ringResiduals;
   const LocalBackground background = LocalBackground::fit(ring, centre, fallback, &ringResiduals);
-  for (std::size_t i = 0; i < w.values.size(); ++i)  // the growth (1 voxel from the seed) and the shell (2 more)
-    if (distSeed[i] <= 3) {
-      const auto c = coords(i);
-      out.background[i] = background(c[0], c[1], c[2]);
-    }
+  // The growth (1 voxel from the seed) and the shell (2 more).
+  forEachWindowVoxel(w, [&](std::int64_t i, std::int64_t x, std::int64_t y, std::int64_t z) {
+    if (distSeed[i] <= 3) out.background[i] = background(double(x), double(y), double(z));
+  });
   // The ring's noise away from the boundary: next to the outside air the quadratic cannot follow
   // the part's edge, and its misfit is no noise.
   std::vector<Voxel> boundary;
-  for (std::size_t i = 0; i < w.values.size(); ++i)
-    if (w.role[i] == VoxelRole::Boundary) {
-      const auto c = coords(i);
-      boundary.push_back({std::int32_t(c[0]), std::int32_t(c[1]), std::int32_t(c[2])});
-    }
+  forEachWindowVoxel(w, [&](std::int64_t i, std::int64_t x, std::int64_t y, std::int64_t z) {
+    if (w.role[i] == VoxelRole::Boundary) boundary.push_back({std::int32_t(x), std::int32_t(y), std::int32_t(z)});
+  });
   const std::vector<std::uint8_t> distBoundary =
       boundary.empty() ? std::vector<std::uint8_t>(w.values.size(), kFar) : chebyshevDistance(w, boundary, kEdgeBand);
   std::vector<double> residual(w.values.size(), std::nan(""));
