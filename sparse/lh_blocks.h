@@ -238,8 +238,8 @@ class BlockLh {
   }
 
  private:
-  // The boundary voxels of a block waiting to be traced, kGroup at a time: the two traces of
-  // each, stepped side by side (Tracer::run).
+  // The boundary voxels of a block waiting to be traced, up to kGroup at a time: the two traces
+  // of each go to Tracer::run together, which keeps its lanes busy from the group's queue.
   static constexpr int kGroup = 16;
   struct Boundary {
     explicit Boundary(ValueT c) : constant(c) {}
