@@ -52,7 +52,7 @@ class VolumeSampler {
           const auto& e = table_.at(block[0][i], block[1][j], block[2][k]);
           v[i][j][k] = static_cast<double>(Table::voxel(e, local[0][i], local[1][j], local[2][k]));
         }
-    // z first, then y, then x (the order trilinearFromCube uses).
+    // z first, then y, then x (the order trilinearFromRows uses).
     const double wz0 = 1.0 - f[2], wz1 = f[2], wy0 = 1.0 - f[1], wy1 = f[1], wx0 = 1.0 - f[0], wx1 = f[0];
     double zr[2][2];
     for (int i = 0; i < 2; ++i)
