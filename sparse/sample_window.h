@@ -8,6 +8,7 @@
 // copies one column of 9 blocks, not 27. A window serves one block table.
 #pragma once
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -27,6 +28,8 @@ class SampleWindow {
 
   // Fills the window for block (bx, by, bz): global indices 8b-8 .. 8b+15 on each axis.
   void gather(const Table& table, std::int64_t bx, std::int64_t by, std::int64_t bz) {
+    assert(table_ == nullptr || table_ == &table);  // the columns kept are this table's
+    table_ = &table;
     const std::int64_t b[3] = {bx, by, bz};
     for (int a = 0; a < 3; ++a) lo_[a] = b[a] * kLeafDim - kLeafDim;
     if (by != by_ || bz != bz_) {
@@ -122,6 +125,7 @@ class SampleWindow {
   }
 
   std::vector<double> v_;  // exact for uint8, uint16 and float storage; doubles: the sample reads no conversion
+  const Table* table_ = nullptr;
   std::int64_t lo_[3] = {0, 0, 0};
   std::int64_t by_ = kNoColumn, bz_ = kNoColumn;
   std::int64_t column_[3] = {kNoColumn, kNoColumn, kNoColumn};  // the x block each slot holds
