@@ -113,7 +113,7 @@ double ringCorrelationVolume(const CandidateWindow& w, const std::vector<double>
   const std::int64_t stride[3] = {1, w.size[0], w.size[0] * w.size[1]};
   std::vector<std::array<std::int64_t, 3>> coords(at.size());  // window coordinates of `at`
   for (std::size_t k = 0; k < at.size(); ++k)
-    coords[k] = {at[k] % w.size[0], (at[k] / w.size[0]) % w.size[1], at[k] / stride[2]};
+    coords[k] = w.offsetOf(at[k]);
   double volume = 1.0;
   for (int a = 0; a < 3; ++a) {
     double sum = 0;
@@ -213,7 +213,7 @@ std::vector<Voxel> growBelow(const CandidateWindow& w, const std::vector<Voxel>&
   while (!queue.empty()) {
     const std::int64_t i = queue.front();
     queue.pop_front();
-    const std::int64_t x = i % sx, y = (i / sx) % sy, z = i / (sx * sy);
+    const auto [x, y, z] = w.offsetOf(i);
     for (std::int64_t dz = -1; dz <= 1; ++dz)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
@@ -231,9 +231,11 @@ std::vector<Voxel> growBelow(const CandidateWindow& w, const std::vector<Voxel>&
   }
   out.reserve(takenCount);
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(taken.size()); ++i)
-    if (taken[i])
-      out.push_back({static_cast<std::int32_t>(w.origin[0] + i % sx), static_cast<std::int32_t>(w.origin[1] + (i / sx) % sy),
-                     static_cast<std::int32_t>(w.origin[2] + i / (sx * sy))});
+    if (taken[i]) {
+      const auto c = w.offsetOf(i);
+      out.push_back({static_cast<std::int32_t>(w.origin[0] + c[0]), static_cast<std::int32_t>(w.origin[1] + c[1]),
+                     static_cast<std::int32_t>(w.origin[2] + c[2])});
+    }
   return out;
 }
 
@@ -244,7 +246,7 @@ std::array<std::int64_t, 3> exposedFaces(const CandidateWindow& w, const std::ve
   const std::int64_t stride[3] = {1, w.size[0], w.size[0] * w.size[1]};
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(dist.size()); ++i) {
     if (dist[i] != 0) continue;
-    const std::int64_t c[3] = {i % w.size[0], (i / w.size[0]) % w.size[1], i / (w.size[0] * w.size[1])};
+    const auto c = w.offsetOf(i);
     for (int a = 0; a < 3; ++a) {
       faces[a] += (c[a] == 0 || dist[i - stride[a]] != 0) ? 1 : 0;
       faces[a] += (c[a] == w.size[a] - 1 || dist[i + stride[a]] != 0) ? 1 : 0;

@@ -49,6 +49,8 @@ struct CandidateWindow {
   std::int64_t index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return ((z - origin[2]) * size[1] + (y - origin[1])) * size[0] + (x - origin[0]);
   }
+  // The inverse of index(), relative to origin: voxel i's (x, y, z) within the window.
+  std::array<std::int64_t, 3> offsetOf(std::int64_t i) const { return {i % size[0], (i / size[0]) % size[1], i / (size[0] * size[1])}; }
 };
 
 struct CandidateLevels {
