@@ -35,6 +35,10 @@ void writeDecay(Mallctl mallctl, const std::string& name, ssize_t ms) {
   mallctl(name.c_str(), nullptr, nullptr, &ms, sizeof(ms));
 }
 
+bool purgeAllArenas(Mallctl mallctl) {
+  return mallctl(("arena." + std::to_string(kAllArenas) + ".purge").c_str(), nullptr, nullptr, nullptr, 0) == 0;
+}
+
 }  // namespace
 
 std::int64_t returnFreedMemoryWithin(std::int64_t milliseconds) {
@@ -73,7 +77,12 @@ bool returnFreedMemoryNearBudget() {
   std::size_t resident = 0, size = sizeof(resident);
   if (mallctl("stats.resident", &resident, &size, nullptr, 0) != 0) return false;
   if (static_cast<std::int64_t>(resident) + mappedFileBytes() < budget / 4 * 3) return false;
-  return mallctl(("arena." + std::to_string(kAllArenas) + ".purge").c_str(), nullptr, nullptr, nullptr, 0) == 0;
+  return purgeAllArenas(mallctl);
+}
+
+bool returnFreedMemoryWhenBudgeted() {
+  const Mallctl mallctl = jemallocMallctl();
+  return residentBudget.load() > 0 && mallctl && purgeAllArenas(mallctl);
 }
 
 }  // namespace ctvdb::sparse

@@ -31,5 +31,8 @@ bool keepResidentWithin(std::int64_t budgetBytes);
 // the pages in use. Returns true when it did. Nothing where no budget is set or malloc is not
 // jemalloc.
 bool returnFreedMemoryNearBudget();
+// The same whatever the resident memory, where a budget is set: for a step that frees a large
+// part of it and makes the next from other threads (whose arenas would not reuse those pages).
+bool returnFreedMemoryWhenBudgeted();
 
 }  // namespace ctvdb::sparse

@@ -217,12 +217,12 @@ LhError lhError(const LhVolume& test, const LhVolume& reference, const Volume& v
 void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& path, io::Interrupter* progress) {
   initializeGrids();
   const auto& impl = lh.impl();
-  const std::vector<openvdb::FloatGrid::Ptr> floats = visitLhGrids(lh, [&](const auto& f, const auto& s) {
-    return std::vector<openvdb::FloatGrid::Ptr>{floatGridAsRead(f, impl.offset, impl.scale), floatGridAsRead(s, impl.offset, impl.scale)};
-  });
-  openvdb::GridCPtrVec grids;
   const auto& scan = volume.scan();
-  for (const auto& g : floats) {
+  // L, then H, each made as a float grid of the values as read when its turn to be written comes.
+  auto makeGrid = [&](bool first) -> openvdb::GridBase::ConstPtr {
+    openvdb::FloatGrid::Ptr g = visitLhGrids(lh, [&](const auto& f, const auto& s) {
+      return floatGridAsRead(first ? f : s, impl.offset, impl.scale);
+    });
     g->insertMeta("ctvdb_version", openvdb::StringMetadata(CTVDB_VERSION));
     g->insertMeta("ctvdb_lh_threshold", openvdb::DoubleMetadata(impl.threshold));
     g->insertMeta("ctvdb_lh_step", openvdb::DoubleMetadata(impl.stepSize));
@@ -234,8 +234,9 @@ void writeLhVdb(const LhVolume& lh, const Volume& volume, const std::string& pat
     g->insertMeta("ctvdb_max", openvdb::DoubleMetadata(volume.info().maxValue));
     g->insertMeta("ctvdb_content_hash", openvdb::StringMetadata(std::to_string(volume.info().contentHash)));
     g->insertMeta("units", openvdb::StringMetadata(scan.units));
-    grids.push_back(g);
-  }
+    return g;
+  };
+  const std::vector<GridMaker> grids{[&] { return makeGrid(true); }, [&] { return makeGrid(false); }};
   writeGridsAtomically(path, grids, progress);
 }
 

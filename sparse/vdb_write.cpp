@@ -1,6 +1,7 @@
 #include "sparse/vdb_write.h"
 
 #include <openvdb/io/Archive.h>
+#include <openvdb/io/GridDescriptor.h>
 
 #include <cerrno>
 #include <fstream>
@@ -17,6 +18,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <set>
+#include <stdexcept>
 #include <thread>
 
 #include <sys/stat.h>
@@ -27,6 +30,7 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "sparse/freed_memory.h"
 
 namespace ctvdb::sparse {
 namespace {
@@ -154,28 +158,26 @@ void makeUuidDeterministic(const std::string& path, const std::string& target) {
   if (!ok) throw io::OutputError(target, std::string("write failed: ") + std::strerror(errno ? errno : EIO));
 }
 
-// io::File::write is Archive::write on an ofstream it opens itself and never checks; this writes
-// the same bytes to a stream of ours.
-class StreamArchive : public openvdb::io::Archive {
- public:
-  void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids) const {
-    Archive::write(os, grids, /*seekable=*/true, openvdb::MetaMap());
-  }
-};
-
 std::int64_t fileSize(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 ? static_cast<std::int64_t>(st.st_size) : 0;
 }
 
-// Polls the size of the file being written and reports it until stopped.
+// Polls the size of the file being written and reports it until stopped: grid i of n, expected
+// to take its memory's size in the file, spans percents [100 i / n, 100 (i + 1) / n).
 class WriteWatcher {
  public:
-  WriteWatcher(const std::string& path, std::int64_t expected, io::Interrupter* progress)
-      : path_(path), expected_(std::max<std::int64_t>(1, expected)), progress_(progress) {
+  WriteWatcher(const std::string& path, std::size_t grids, io::Interrupter* progress)
+      : path_(path), grids_(static_cast<std::int64_t>(std::max<std::size_t>(1, grids))), progress_(progress) {
     if (progress_) thread_ = std::thread([this] { run(); });
   }
   ~WriteWatcher() { stop(); }
+  void beginGrid(std::size_t index, std::int64_t expected) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    index_ = static_cast<std::int64_t>(index);
+    start_ = fileSize(path_);
+    expected_ = std::max<std::int64_t>(1, expected);
+  }
   void stop() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -190,30 +192,66 @@ class WriteWatcher {
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!wake_.wait_for(lock, std::chrono::milliseconds(200), [this] { return done_; })) {
-      const int percent = static_cast<int>(std::min<std::int64_t>(99, fileSize(path_) * 100 / expected_));
+      const std::int64_t within = std::min<std::int64_t>(99, (fileSize(path_) - start_) * 100 / expected_);
+      const int percent = static_cast<int>(std::min<std::int64_t>(99, (index_ * 100 + std::max<std::int64_t>(0, within)) / grids_));
       if (progress_->wasInterrupted(percent)) cancelled_ = true;
     }
   }
   std::string path_;
-  std::int64_t expected_;
+  std::int64_t grids_;
   io::Interrupter* progress_;
   std::thread thread_;
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::int64_t index_ = 0, start_ = 0, expected_ = 1;
   bool done_ = false;
   std::atomic<bool> cancelled_{false};
 };
 
+// io::File::write is Archive::write on an ofstream it opens itself and never checks. This takes
+// Archive::write's steps on a stream of ours: the stream's settings, the header, the file's
+// (empty) metadata and the grid count, then Archive::writeGrid for each grid, made in its turn.
+// With unique names the bytes are those of Archive::write.
+class StreamArchive : public openvdb::io::Archive {
+ public:
+  void writeEach(std::ostream& os, const std::vector<GridMaker>& makers, WriteWatcher& watcher) const;
+};
+
+void StreamArchive::writeEach(std::ostream& os, const std::vector<GridMaker>& makers, WriteWatcher& watcher) const {
+  namespace vio = openvdb::io;
+  vio::StreamMetadata::Ptr meta(new vio::StreamMetadata);
+  vio::setStreamMetadataPtr(os, meta, /*transfer=*/false);
+  vio::setDataCompression(os, compression());
+  vio::setWriteGridStatsMetadata(os, isGridStatsMetadataEnabled());
+  writeHeader(os, /*seekable=*/true);
+  openvdb::MetaMap().writeMeta(os);
+  const auto count = static_cast<std::int32_t>(makers.size());
+  os.write(reinterpret_cast<const char*>(&count), sizeof count);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < makers.size(); ++i) {
+    {
+      const openvdb::GridBase::ConstPtr grid = makers[i]();
+      if (grid->getName().empty() || !names.insert(grid->getName()).second)
+        throw std::logic_error("writeGridsAtomically: grid names must be unique and not empty");
+      watcher.beginGrid(i, static_cast<std::int64_t>(grid->memUsage()));
+      vio::GridDescriptor gd(grid->getName(), grid->type(), grid->saveFloatAsHalf());
+      writeGrid(gd, grid, os, /*seekable=*/true);
+      vio::setDataCompression(os, compression());  // as Archive::write: some settings are per grid
+    }
+    // The grid is let go of (unless its maker's caller holds it); out of core its pages go back
+    // now, for the next grid may be made by other threads, in other arenas.
+    returnFreedMemoryWhenBudgeted();
+  }
+}
+
 }  // namespace
 
-void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids, io::Interrupter* progress) {
+void writeGridsAtomically(const std::string& path, const std::vector<GridMaker>& grids, io::Interrupter* progress) {
   io::AtomicFile out(path);
-  std::int64_t expected = 0;
-  for (const auto& g : grids) expected += static_cast<std::int64_t>(g->memUsage());
   if (progress) progress->start("Writing .vdb");
   bool cancelled = false;
   {
-    WriteWatcher watcher(out.tempPath(), expected, progress);
+    WriteWatcher watcher(out.tempPath(), grids.size(), progress);
     CheckedFileBuf buf(out.tempPath(), path);
     std::ostream os(&buf);
     // A failed write throws from the buffer; with badbit in the mask the stream rethrows it.
@@ -221,7 +259,7 @@ void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& g
     try {
       StreamArchive archive;
       archive.setCompression(openvdb::io::COMPRESS_BLOSC);
-      archive.writeTo(os, grids);
+      archive.writeEach(os, grids, watcher);
       os.flush();
       buf.finish();
     } catch (const io::OutputError&) {
@@ -236,6 +274,12 @@ void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& g
   if (progress) progress->end();
   makeUuidDeterministic(out.tempPath(), path);
   out.commitWritten();
+}
+
+void writeGridsAtomically(const std::string& path, const openvdb::GridCPtrVec& grids, io::Interrupter* progress) {
+  std::vector<GridMaker> makers;
+  for (const auto& g : grids) makers.push_back([g] { return g; });
+  writeGridsAtomically(path, makers, progress);
 }
 
 }  // namespace ctvdb::sparse
