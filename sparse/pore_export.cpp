@@ -96,31 +96,58 @@ void addMetadata(openvdb::GridBase& grid, const Volume& volume, const PoreSettin
   grid.insertMeta("ctvdb_source", openvdb::StringMetadata(volume.info().sourcePath));
 }
 
+// The pores' voxels: the topology of pore_id, every value true.
+openvdb::BoolGrid::Ptr poreMaskGrid(const openvdb::FloatGrid& poreId) {
+  auto mask = openvdb::BoolGrid::create(false);
+  mask->tree().topologyUnion(poreId.tree());
+  mask->tree().voxelizeActiveTiles();
+  for (auto it = mask->tree().beginValueOn(); it; ++it) it.setValue(true);
+  return mask;
+}
+
+// Each grid is made when it is written and let go of after, so that they are never in memory
+// together (out of core, the feature-size grid alone is most of the budget). release: the pores
+// whose voxel lists are let go of once pore_id and the mask hold them, or null.
+void writeGrids(const Volume& volume, const FeatureSize& fs, const std::vector<Pore>& pores, std::vector<Pore>* release,
+                const PoreSettings& settings, const std::string& path, io::Interrupter* progress) {
+  initializeGrids();
+  auto named = [&](openvdb::GridBase::Ptr grid, const char* name, bool fog) -> openvdb::GridBase::ConstPtr {
+    grid->setName(name);
+    if (fog) grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    addMetadata(*grid, volume, settings, pores.size());
+    return grid;
+  };
+  openvdb::BoolGrid::Ptr mask;
+  const std::vector<GridMaker> grids{
+      [&] {
+        auto poreId = poreIdGrid(pores);
+        mask = poreMaskGrid(*poreId);
+        if (release)
+          for (Pore& p : *release) std::vector<std::array<std::int32_t, 3>>().swap(p.voxelList);
+        return named(poreId, "pore_id", true);
+      },
+      // A block whose regions share one tag (most of the part's surface: too-big air against
+      // too-big material) is a tile, not a leaf of equal values.
+      [&] {
+        return named(buildGrid<openvdb::FloatGrid>(
+                         fs, 0.0f, [&](std::int64_t b, float* v) { return fs.blockTag(b, v); },
+                         [&](std::int64_t x, std::int64_t y, std::int64_t z) { return fs.featureSize(x, y, z); }),
+                     "feature_size", true);
+      },
+      [&] { return named(std::move(mask), "pores", false); }};
+  writeGridsAtomically(path, grids, progress);
+}
+
 }  // namespace
 
 void writePoresVdb(const Volume& volume, const FeatureSize& fs, const std::vector<Pore>& pores,
                    const PoreSettings& settings, const std::string& path, io::Interrupter* progress) {
-  initializeGrids();
-  auto poreId = poreIdGrid(pores);
-  // A block whose regions share one tag (most of the part's surface: too-big air against too-big
-  // material) is a tile, not a leaf of equal values.
-  auto featureSize = buildGrid<openvdb::FloatGrid>(
-      fs, 0.0f, [&](std::int64_t b, float* v) { return fs.blockTag(b, v); },
-      [&](std::int64_t x, std::int64_t y, std::int64_t z) { return fs.featureSize(x, y, z); });
-  auto mask = openvdb::BoolGrid::create(false);
-  mask->tree().topologyUnion(poreId->tree());
-  mask->tree().voxelizeActiveTiles();
-  for (auto it = mask->tree().beginValueOn(); it; ++it) it.setValue(true);
-  poreId->setName("pore_id");
-  featureSize->setName("feature_size");
-  mask->setName("pores");
-  poreId->setGridClass(openvdb::GRID_FOG_VOLUME);
-  featureSize->setGridClass(openvdb::GRID_FOG_VOLUME);
-  for (openvdb::GridBase* g : {static_cast<openvdb::GridBase*>(poreId.get()), static_cast<openvdb::GridBase*>(featureSize.get()),
-                               static_cast<openvdb::GridBase*>(mask.get())})
-    addMetadata(*g, volume, settings, pores.size());
+  writeGrids(volume, fs, pores, nullptr, settings, path, progress);
+}
 
-  writeGridsAtomically(path, openvdb::GridCPtrVec{poreId, featureSize, mask}, progress);
+void writePoresVdb(const Volume& volume, const FeatureSize& fs, std::vector<Pore>&& pores, const PoreSettings& settings,
+                   const std::string& path, io::Interrupter* progress) {
+  writeGrids(volume, fs, pores, &pores, settings, path, progress);
 }
 
 void writePoresCsv(const Volume&, const std::vector<Pore>& pores, const std::string& path) {

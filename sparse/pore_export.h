@@ -20,6 +20,11 @@ namespace ctvdb::sparse {
 
 void writePoresVdb(const Volume& volume, const FeatureSize& features, const std::vector<Pore>& pores,
                    const PoreSettings& settings, const std::string& path, io::Interrupter* progress = nullptr);
+// The same file; the pores' voxel lists are let go of once the pore_id grid holds them (for a
+// last use of them: out of core, 12 bytes a pore voxel less beside the feature-size grid). The
+// pores are otherwise left as they were.
+void writePoresVdb(const Volume& volume, const FeatureSize& features, std::vector<Pore>&& pores,
+                   const PoreSettings& settings, const std::string& path, io::Interrupter* progress = nullptr);
 
 // The CSV's header row names the columns (sparse/pore_columns.h); README.md explains them.
 void writePoresCsv(const Volume& volume, const std::vector<Pore>& pores, const std::string& path);

@@ -114,11 +114,12 @@ TEST(NeverHalfWritten, PoresOnAFullDiskKeepsEarlierOutputs) {
   before.take({vdb, csv, json});
   const std::int64_t vdbBytes = sizeOf(vdb);
   ASSERT_GT(vdbBytes, 4096);
-  // Room for the CSV and JSON but not the .vdb (written first), then room for nothing.
+  // Room for the CSV and JSON but not the .vdb (written last), then room for nothing (the CSV,
+  // written first, fails).
   for (rlim_t limit : {static_cast<rlim_t>(vdbBytes / 2), rlim_t(0)}) {
     const RunResult r = runWithFileLimit(args, limit);
     EXPECT_EQ(r.exitCode, 3) << "limit " << limit << ": " << r.err;
-    EXPECT_NE(r.err.find("error: " + vdb), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("error: " + (limit > 0 ? vdb : csv) + ": write failed"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
     before.expectIntact("pores, limit " + std::to_string(limit));
     EXPECT_TRUE(temporaries(outDir.path()).empty()) << temporaries(outDir.path())[0];

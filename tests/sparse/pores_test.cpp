@@ -369,4 +369,16 @@ TEST(PoreExport, GridsHoldEveryTagAndIdWithLeavesOnlyWhereTagsDiffer) {
     for (const auto& v : p.voxelList) EXPECT_EQ(idAt.getValue(openvdb::Coord(v[0], v[1], v[2])), float(p.id));
   }
   EXPECT_EQ(static_cast<std::int64_t>(ids->activeVoxelCount()), poreVoxels);
+
+  // Given the pores to keep no voxel lists (the CLI's last use of them), the file is the same
+  // and only the voxel lists are gone.
+  std::vector<sparse::Pore> released = r.pores;
+  sparse::writePoresVdb(volume, r.fs, std::move(released), sparse::PoreSettings{}, tmp.file("released.vdb"));
+  EXPECT_EQ(test::readBytes(tmp.file("released.vdb")), test::readBytes(tmp.file("p.vdb")));
+  ASSERT_EQ(released.size(), r.pores.size());
+  for (std::size_t i = 0; i < released.size(); ++i) {
+    EXPECT_TRUE(released[i].voxelList.empty());
+    EXPECT_EQ(released[i].id, r.pores[i].id);
+    EXPECT_EQ(released[i].voxels, r.pores[i].voxels);
+  }
 }

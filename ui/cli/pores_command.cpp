@@ -46,7 +46,7 @@ void runPores(const PoreArgs& a) {
   const std::vector<sparse::RegionOfInterest> regions =
       a.regions.empty() ? std::vector<sparse::RegionOfInterest>{} : sparse::readRegions(a.regions, volume.scan());
   io::ProgressBar progress(io::progressEnabled());
-  const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(a.scan), &progress);
+  sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(a.scan), &progress);
   if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
@@ -62,13 +62,16 @@ void runPores(const PoreArgs& a) {
                static_cast<long long>(s.features.maxSize), a.connectivity);
   sparse::PoreSearch search = sparse::searchPores(*scan.chunks, scan.plan, analysis.stats, s, &progress);
   scan.chunks->releaseVoxels();  // the exports need the pores and labels, not the scan's tree
+  analysis.stats = {};           // nor its blocks' statistics (12 MB a GB of scan)
   std::fprintf(stderr, "%s\n", search.describe().c_str());
   if (std::getenv("CTVDB_TIMING"))
     for (const auto& [name, seconds] : search.stageSeconds) std::fprintf(stderr, "  %s: %.2f s\n", name.c_str(), seconds);
   const sparse::FeatureSize& fs = search.features;
   const std::vector<sparse::Pore>& pores = search.pores;
   const sparse::PoreSummary summary = sparse::summarizePores(search, volume.scan(), regions);
-  if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, pores, search.settings, a.vdb, &progress);
+  const std::size_t poreCount = pores.size();
+  double volumeSum = 0;
+  for (const auto& p : pores) volumeSum += p.volume;
   if (!a.labels.empty()) writeLabels(volume.scan(), pores, a.labels, &progress);
   if (!a.csv.empty()) sparse::writePoresCsv(volume, pores, a.csv);
   if (!a.json.empty()) sparse::writePoresJson(volume, search, summary, a.json);
@@ -77,12 +80,12 @@ void runPores(const PoreArgs& a) {
     io::writeFileAtomically(a.histogram + "_fs.csv", sparse::histogram2dCsv(fs.histogram()));
     io::writePng(a.histogram + "_fs.png", sparse::histogramImage2D(fs.histogram(), {true, 0}));
   }
+  // Last, as the last use of the pores' voxel lists: they are let go of beside the grids.
+  if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, std::move(search.pores), search.settings, a.vdb, &progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  double volumeSum = 0;
-  for (const auto& p : pores) volumeSum += p.volume;
   const char* units = volume.scan().units.c_str();
   std::fprintf(stderr, "%zu pores, total pore volume %.6g %s^3, porosity %.4g %% of the part (%.6g %s^3), %.2f s\n",
-               pores.size(), volumeSum, units, summary.part.porosityPercent, summary.part.partVolume, units, seconds);
+               poreCount, volumeSum, units, summary.part.porosityPercent, summary.part.partVolume, units, seconds);
   for (const auto& r : summary.regions)
     std::fprintf(stderr, "  region %s: %d pores, porosity %.4g %% of %.6g %s^3, largest %.4g %s\n", r.name.c_str(),
                  r.poreCount, r.porosityPercent, r.partVolume, units, r.largestDiameter, units);
