@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <cstring>
 #include <regex>
+#include <fcntl.h>
 #include <sys/stat.h>
+
+#include <algorithm>
 
 #include "io/input_error.h"
 
@@ -41,10 +44,21 @@ class RawFileSource final : public SliceSource {
       throw InputError(path_, "truncated data: slice " + std::to_string(z0 + static_cast<std::int64_t>(got) / sliceBytes) +
                                   " of " + std::to_string(info_.dims[2]) + " is missing");
     }
+    prefetch(position_, static_cast<std::int64_t>(want));
     if (swap_) swapBytes(dst, want / bytesPerVoxel(info_.type), bytesPerVoxel(info_.type));
   }
 
  private:
+  // Readers take slabs in z order: the kernel is asked to read the next one now, in the
+  // background, while this one is built (its own readahead is 128 KB at a time, latency-bound on
+  // a virtual disk). Only a hint: nothing happens for pages already cached or past the end.
+  void prefetch(std::int64_t pos, std::int64_t bytes) const {
+    const std::int64_t end = offset_ + info_.totalBytes();
+    if (pos >= end) return;
+    ::posix_fadvise(::fileno(file_), static_cast<off_t>(pos), static_cast<off_t>(std::min(bytes, end - pos)),
+                    POSIX_FADV_WILLNEED);
+  }
+
   std::string path_;
   ScanInfo info_;
   std::int64_t offset_;
