@@ -69,6 +69,9 @@ struct RenderBenchArgs {
   // Also the 2D TF modes: gm2d and gm2d-shaded, lh and lh-shaded (the LH values computed first),
   // fs and fs-shaded (the feature size computed first), each with a 2D TF of its own.
   bool allModes = false;
+  // Another shader folder: each mode's frames (skipping on) alternate between the shaders in use
+  // and this folder's, in one process, for the ratio of two shader variants on a noisy machine.
+  std::string compareShaders;
 };
 void benchRender(const RenderBenchArgs& a);
 

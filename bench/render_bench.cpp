@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -183,6 +184,65 @@ void timeTf2dModes(const sparse::Volume& v, const sparse::ScanAnalysis& analysis
   for (RenderMode m : {RenderMode::Fs, RenderMode::FsShaded}) j[render::toString(m)] = timeMode(gl, base, m, timing);
 }
 
+// Points CTVDB_SHADERS at `folder` (empty: unset, the shaders in use).
+void useShaders(const std::string& folder) {
+  if (folder.empty()) ::unsetenv("CTVDB_SHADERS");
+  else ::setenv("CTVDB_SHADERS", folder.c_str(), 1);
+}
+
+// Mode m with skipping on, its frames alternating between the shaders in use (A) and those in
+// `other` (B), warm-up frames for both first: each one's median, B over A, and B's frame against
+// A's (PSNR, or identical).
+nlohmann::json compareShaders(gpu::GlRaycaster& gl, const render::RenderParams& base, render::RenderMode m,
+                              const FrameTiming& a, const std::string& other) {
+  render::RenderParams p = base;
+  p.mode = m;
+  const char* inUse = std::getenv("CTVDB_SHADERS");
+  const std::string first = inUse ? inUse : "";
+  useShaders(first);
+  const gpu::Image imageA = gl.render(p);
+  useShaders(other);
+  const gpu::Image imageB = gl.render(p);
+  for (int i = 0; i < a.warmup; ++i)
+    for (const std::string& folder : {first, other}) {
+      useShaders(folder);
+      gl.draw(p);
+    }
+  glFinish();
+  std::vector<double> ms[2];
+  for (int i = 0; i < a.frames; ++i)
+    for (int which = 0; which < 2; ++which) {
+      useShaders(which == 0 ? first : other);
+      const auto t0 = Clock::now();
+      gl.draw(p);
+      glFinish();
+      ms[which].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+  useShaders(first);
+  for (auto& v : ms) std::sort(v.begin(), v.end());
+  nlohmann::json r;
+  r["ms_a"] = ms[0][ms[0].size() / 2];
+  r["ms_b"] = ms[1][ms[1].size() / 2];
+  r["b_over_a"] = r["ms_b"].get<double>() / r["ms_a"].get<double>();
+  const double psnr = gpu::psnr(imageB, imageA);
+  r["identical_images"] = !std::isfinite(psnr);
+  if (std::isfinite(psnr)) r["psnr_b_against_a"] = psnr;
+  return r;
+}
+
+void printShaderComparison(const nlohmann::json& j, const RenderBenchArgs& a) {
+  std::printf("shaders A (in use) against B (%s), skipping on, frames alternating\n", a.compareShaders.c_str());
+  std::printf("%-14s %10s %10s %8s %14s\n", "mode", "ms A", "ms B", "B/A", "PSNR B vs A");
+  for (const char* mode : {"iso", "dvr", "dvr-shaded", "gm-modulated"}) {
+    const auto& r = j["compare_shaders"][mode];
+    const std::string psnr = r["identical_images"].get<bool>()
+                                 ? std::string("identical")
+                                 : std::to_string(r["psnr_b_against_a"].get<double>()).substr(0, 5) + " dB";
+    std::printf("%-14s %10.1f %10.1f %8.3f %14s\n", mode, r["ms_a"].get<double>(), r["ms_b"].get<double>(),
+                r["b_over_a"].get<double>(), psnr.c_str());
+  }
+}
+
 }  // namespace
 
 void benchRender(const RenderBenchArgs& a) {
@@ -203,6 +263,14 @@ void benchRender(const RenderBenchArgs& a) {
   j["size"] = {base.width, base.height};
   j["step_voxels"] = base.stepVoxels;
   j["frames"] = a.frames;
+  if (!a.compareShaders.empty()) {
+    for (render::RenderMode m :
+         {render::RenderMode::Iso, render::RenderMode::Dvr, render::RenderMode::DvrShaded, render::RenderMode::GmModulated})
+      j["compare_shaders"][render::toString(m)] = compareShaders(gl, base, m, timing, a.compareShaders);
+    if (a.json) std::cout << j.dump(2) << std::endl;
+    else printShaderComparison(j, a);
+    return;
+  }
   for (render::RenderMode m :
        {render::RenderMode::Iso, render::RenderMode::Dvr, render::RenderMode::DvrShaded, render::RenderMode::GmModulated})
     j[render::toString(m)] = timeMode(gl, base, m, timing);

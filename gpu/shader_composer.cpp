@@ -126,7 +126,10 @@ class Composer {
 }  // namespace
 
 std::string ShaderRecipe::key() const {
-  std::string k;
+  // The folder the units come from: a program composed from another CTVDB_SHADERS is another
+  // program (bench render --compare-shaders switches between two in one process).
+  const char* folder = std::getenv("CTVDB_SHADERS");
+  std::string k = std::string("F:") + (folder ? folder : "") + ';';
   for (const auto& d : defines) k += "D:" + d + ';';
   for (const auto& u : units) k += (u.fillsHooks ? "U:" : "L:") + u.file + ';';
   for (const auto& s : samplers) k += "S:" + s + ';';

@@ -3,7 +3,11 @@
 // parts skip where no OpenGL 4.5 context can be made.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "io/png_writer.h"
 #include "io/transfer_function_1d.h"
@@ -233,5 +237,34 @@ TEST(RenderCommand, IdenticalForOneTwoAndSixteenThreads) {
         else EXPECT_TRUE(png == first) << mode << engine << ", " << threads << " threads";
       }
     }
+  }
+}
+
+// `bench render --compare-shaders B`: each mode's frames alternate between the shaders in use and
+// B's; a B whose 1D classification halves the red differs in the TF modes only.
+TEST(RenderCommand, BenchComparesTwoShaderFolders) {
+  TempDir dir;
+  const std::string scan = writeRampScan(dir);
+  const std::string other = dir.file("shaders_b");
+  std::filesystem::copy(std::string(CTVDB_SOURCE_DIR) + "/shaders", other);
+  std::string unit = readText(other + "/classify_1d.glsl");
+  const std::string lookup = "return texture(uTransfer,";
+  ASSERT_NE(unit.find(lookup), std::string::npos);
+  unit.replace(unit.find(lookup), lookup.size(), "return vec4(0.5, 1.0, 1.0, 1.0) * texture(uTransfer,");
+  std::ofstream(other + "/classify_1d.glsl") << unit;
+  const RunResult r = runCtvdb("bench render " + scan + " --no-cache --size 32 24 --frames 2 --no-vtk --json --compare-shaders " + other);
+  if (!glPresent(!glMissingIn(r.exitCode, r.err), r.err)) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out)["compare_shaders"];
+  for (const char* mode : {"iso", "dvr", "dvr-shaded", "gm-modulated"}) {
+    ASSERT_TRUE(j.contains(mode)) << mode;
+    EXPECT_GT(j[mode]["ms_a"].get<double>(), 0.0) << mode;
+    EXPECT_GT(j[mode]["ms_b"].get<double>(), 0.0) << mode;
+    EXPECT_NEAR(j[mode]["b_over_a"].get<double>(), j[mode]["ms_b"].get<double>() / j[mode]["ms_a"].get<double>(), 1e-9);
+  }
+  EXPECT_TRUE(j["iso"]["identical_images"].get<bool>());  // iso does not classify by the 1D TF
+  for (const char* mode : {"dvr", "dvr-shaded", "gm-modulated"}) {
+    EXPECT_FALSE(j[mode]["identical_images"].get<bool>()) << mode;
+    EXPECT_LT(j[mode]["psnr_b_against_a"].get<double>(), 40.0) << mode;
   }
 }

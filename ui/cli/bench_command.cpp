@@ -112,6 +112,10 @@ void addRenderBenches(CLI::App& benches) {
   cmd->add_flag("--all-modes", a->allModes,
                 "Also gm2d, gm2d-shaded, lh, lh-shaded, fs and fs-shaded (computes the LH values and the feature size "
                 "first; their CPU seconds are in the output)");
+  cmd->add_option("--compare-shaders", a->compareShaders,
+                  "Another shader folder (a changed copy of shaders/): each mode's frames alternate between the two "
+                  "in one process; prints both medians, their ratio and the PSNR of the other's frame")
+      ->check(CLI::ExistingDirectory);
   cmd->callback([a] {
     checkRenderSize(a->frame);
     bench::benchRender(*a);
