@@ -24,15 +24,15 @@ int firstSampleAfter(float tExit, float t0, float stepLength, float j, int k) {
 }
 
 #pragma ctvdb section setup
-float leafExit = -1.0;  // the leaf of the last sample, until the ray leaves its box
+float leafExit = -1.0;  // the leaf of the last sample (and b its brick), until the ray leaves its box
 
 #pragma ctvdb section sample
-if (!b.resident) {
-  k = firstSampleAfter(brickExit, t0, uStep, j, k) - 1;
-  brickExit = -1.0;
-  continue;
-}
-if (t >= leafExit) {
+if (t >= leafExit) {  // a new leaf (a new brick starts with one): its brick, then the leaf
+  b = brickAt(p);
+  if (!b.resident) {
+    k = firstSampleAfter(cellExit(p0, invD, p, uBrickVoxels), t0, uStep, j, k) - 1;
+    continue;
+  }
   ivec3 leaf = leafOf(p);
   uint distance = texelFetch(uOccupancy, leaf, 0).r;
   if (distance != 0u) {

@@ -9,9 +9,10 @@
 //              dir, t0, t1, entryAxis, entrySign (the clip face the ray enters by), j (the
 //              jitter offset, 0 unless set here), p0, d (the ray in index space: p0 + t * d),
 //              invD, acc (premultiplied RGBA, front to back), b, brickExit.
-//   sample     per sample k at ray parameter t, index position p, b its brick: may step over
-//              it (continue; k may move on, see occupancy_skip.glsl). Bricks not in the cache
-//              are stepped over after this hook.
+//   sample     per sample k at ray parameter t, index position p, b its brick (with
+//              USE_SKIPPING the unit defining it looks b up: occupancy_skip.glsl, at each leaf):
+//              may step over it (continue; k may move on). Bricks not in the cache are stepped
+//              over after this hook.
 //   classify   texel (the trilinear texel value at p) is known: set vec4 c, the sample's colour
 //              (straight; pre-integration: premultiplied), and continue when it is clear. May
 //              move the shading position bShade / pShade (pre-integration: the segment's
@@ -46,10 +47,15 @@ void main() {
       float t = t0 + (float(k) + j) * uStep;
       if (!(t <= t1)) break;
       vec3 p = p0 + t * d;
+#ifndef USE_SKIPPING
+      // The brick of the sample, looked up when the ray leaves the last one's. With skipping,
+      // occupancy_skip.glsl looks it up with the leaf instead: llvmpipe runs every branch of the
+      // loop at every sample, taken or not (bench/RESULTS.md), so one lookup branch, not two.
       if (t >= brickExit) {
         b = brickAt(p);
         brickExit = cellExit(p0, invD, p, uBrickVoxels);
       }
+#endif
       #pragma ctvdb hook sample
       if (!b.resident) continue;
       float texel = sampleBrick(b, p);
