@@ -8,12 +8,9 @@ uniform usampler3D uOccupancy;  // one texel a leaf: 0 active, else D (capped)
 
 ivec3 leafOf(vec3 p) { return ivec3(floor(clamp(p, vec3(0.0), uDims - 1.0))) >> LEAF_LOG2; }
 
-// Where the ray p0 + t / invD leaves the cube of leaves [leaf - r, leaf + r]: cellExit's bound
-// for a cube r leaves wider on each side (r = 0: the leaf's own exit, as cellExit gives it).
-float emptyCubeExit(vec3 p0, vec3 invD, ivec3 leaf, float r) {
-  float side = float(1 << LEAF_LOG2);
-  vec3 lo = (vec3(leaf) - r) * side;
-  vec3 bound = lo + step(vec3(0.0), invD) * (2.0 * r + 1.0) * side;
+// Where the ray p0 + t / invD leaves the box [lo, lo + size] (cellExit's last steps).
+float boxExit(vec3 p0, vec3 invD, vec3 lo, float size) {
+  vec3 bound = lo + step(vec3(0.0), invD) * size;
   vec3 t = (bound - p0) * invD;
   return min(t.x, min(t.y, t.z));
 }
@@ -27,18 +24,26 @@ int firstSampleAfter(float tExit, float t0, float stepLength, float j, int k) {
 float leafExit = -1.0;  // the leaf of the last sample (and b its brick), until the ray leaves its box
 
 #pragma ctvdb section sample
-if (t >= leafExit) {  // a new leaf (a new brick starts with one): its brick, then the leaf
+// At a new leaf (a new brick starts with one): its brick, then the leaf. One box to leave, the
+// one branch it takes: the brick when it is not in the cache, else the cube of empty leaves
+// around an empty leaf (2D - 1 leaves a side), else the leaf itself, to sample through. (llvmpipe
+// runs every branch at every sample, so the three cases share one exit and one step.)
+if (t >= leafExit) {
   b = brickAt(p);
-  if (!b.resident) {
-    k = firstSampleAfter(cellExit(p0, invD, p, uBrickVoxels), t0, uStep, j, k) - 1;
-    continue;
-  }
   ivec3 leaf = leafOf(p);
   uint distance = texelFetch(uOccupancy, leaf, 0).r;
-  if (distance != 0u) {
-    k = firstSampleAfter(emptyCubeExit(p0, invD, leaf, float(distance - 1u)), t0, uStep, j, k) - 1;
-    leafExit = -1.0;
+  float side = float(1 << LEAF_LOG2);
+  float r = distance != 0u ? float(distance - 1u) : 0.0;
+  vec3 lo = (vec3(leaf) - r) * side;
+  float size = (2.0 * r + 1.0) * side;
+  if (!b.resident) {
+    lo = floor(clamp(p, vec3(0.0), uDims - 1.0) / uBrickVoxels) * uBrickVoxels;
+    size = uBrickVoxels;
+  }
+  float tExit = boxExit(p0, invD, lo, size);
+  if (!b.resident || distance != 0u) {
+    k = firstSampleAfter(tExit, t0, uStep, j, k) - 1;
     continue;
   }
-  leafExit = cellExit(p0, invD, p, float(1 << LEAF_LOG2));
+  leafExit = tExit;
 }
