@@ -1,14 +1,17 @@
-// ctvdb bench lh SCAN: mirrored LH values over the whole scan (time, M voxels/s, traced voxels),
-// and what accuracy costs in time: a row per (step, maxSteps) in {0.25, 0.5, 1} x {4, 8, 16, 32}
+// ctvdb bench lh SCAN: mirrored LH values over the whole scan (the median time of 5 runs, M
+// voxels/s, traced voxels), and what accuracy costs in time: a row per (step, maxSteps) in
+// {0.25, 0.5, 1} x {4, 8, 16, 32}
 // with its time and its error against a reference traced with step 0.1 and 200 steps.
 // Error measure: absolute difference of the LH values (as read) from the reference's, the mean
 // over both values of the voxels whose reference pair is not (v, v), and the max over all voxels;
 // also as a percentage of the scan's value range.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "bench/benchmarks.h"
 #include "bench/process_memory.h"
@@ -20,6 +23,7 @@ namespace ctvdb::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kLhRuns = 5;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
@@ -37,10 +41,19 @@ void benchLh(const LhBenchArgs& a) {
   o.stepSize = a.step;
   o.maxSteps = a.maxSteps;
   o.homogeneityThreshold = sparse::deriveHomogeneityThreshold(v, h);
-  sparse::computeLh(v, o);  // warm-up: thread pool, allocator, caches
-  t0 = Clock::now();
-  const sparse::LhVolume lh = sparse::computeLh(v, o);
-  const double seconds = secondsSince(t0);
+  // The median of kLhRuns timed runs after a warm-up (thread pool, allocator, caches), as the
+  // render bench takes the median frame: one run on this shared machine varies by 20 %.
+  sparse::computeLh(v, o);
+  std::vector<double> runs;
+  sparse::LhVolume lh;
+  for (int i = 0; i < kLhRuns; ++i) {
+    t0 = Clock::now();
+    lh = sparse::computeLh(v, o);
+    runs.push_back(secondsSince(t0));
+  }
+  std::vector<double> sorted = runs;
+  std::sort(sorted.begin(), sorted.end());
+  const double seconds = sorted[sorted.size() / 2];
 
   nlohmann::json j;
   j["scan"] = a.scan.path;
@@ -52,6 +65,7 @@ void benchLh(const LhBenchArgs& a) {
   j["step"] = a.step;
   j["max_steps"] = a.maxSteps;
   j["lh_seconds"] = seconds;
+  j["lh_seconds_each_run"] = runs;
   j["lh_Mvoxels_per_s"] = voxels / seconds / 1e6;
   j["traced_voxels"] = lh.tracedVoxels();
   j["traced_fraction"] = lh.tracedVoxels() / voxels;
