@@ -299,6 +299,30 @@ void BrickAtlas::allocate(std::int64_t wanted) {
   stats_.atlasBytes = capacity * stats_.slotBytes;
 }
 
+bool BrickAtlas::identityFits() const {
+  const std::int64_t all = std::int64_t(bricks_[0]) * bricks_[1] * bricks_[2];
+  const int perAxis = slotsPerAxis(slotStride());
+  return identityAllowed_ && bricks_[0] <= perAxis && bricks_[1] <= perAxis && bricks_[2] <= perAxis && all <= maxSlots() &&
+         all * stats_.slotBytes <= kIdentityMaxBytes;
+}
+
+// The slot grid is the brick grid; brick b (level 0, key b) goes to slot b: uploadBricks places
+// keys in order into the first free slot.
+void BrickAtlas::allocateIdentity() {
+  const std::int64_t all = std::int64_t(bricks_[0]) * bricks_[1] * bricks_[2];
+  dropTextures();
+  slots_ = bricks_;
+  const auto size = atlasSize();
+  atlas_ = makeTexture3D(texelFormat(volume_.info().storage).internal, size[0], size[1], size[2], true);
+  if (gradients_) gradientAtlas_ = makeTexture3D(GL_RGBA16F, size[0], size[1], size[2], true);
+  slotKeys_.reset(all, keyOffset_.back());
+  stats_.atlasBytes = all * stats_.slotBytes;
+  std::vector<std::int64_t> keys(static_cast<std::size_t>(all));
+  std::iota(keys.begin(), keys.end(), keyOffset_[0]);
+  uploadBricks(keys);
+  for (std::int64_t b = 0; b < all; ++b) assert(slotKeys_.slotOf(key(0, b)) == b);
+}
+
 // Per active brick its level: the finest level whose bricks fit maxSlots(), then the nearest of
 // those refined one level while the slots last.
 void BrickAtlas::chooseLevels(const std::vector<std::int64_t>& activeList, const std::array<double, 3>* eye) {
@@ -371,15 +395,24 @@ void BrickAtlas::update(const std::vector<std::uint8_t>& activeLeaves, const std
   const std::vector<std::int64_t> activeList = markActiveBricks(activeLeaves, view);
   stats_.budgetBytes = budget_;
   if (atlas_ && slotKeys_.capacity() > maxSlots()) dropTextures();  // a smaller budget than the atlas holds
-  chooseLevels(activeList, eye);
+  const bool identity = identityFits();
+  if (atlas_ && identity != identity_) dropTextures();
+  identity_ = identity;
+  chooseLevels(activeList, eye);  // every active brick at level 0 in the identity layout
   std::vector<char> wanted;
   const std::vector<std::int64_t> keys = shownKeys(activeList, &wanted);
+  std::int64_t uploaded = 0;
+  if (!atlas_ && identity_) {
+    allocateIdentity();
+    uploaded = slotKeys_.capacity();
+  }
   // Room for every active brick, culled ones included, where the budget allows: orbiting then
   // uploads each brick once and evicts none (culling saves the budget only when it is tight).
   if (!atlas_) allocate(std::max<std::int64_t>(static_cast<std::int64_t>(keys.size()), stats_.activeBricks + stats_.culledBricks));
   const std::vector<std::int64_t> missing = makeRoom(keys, wanted);
+  assert(!identity_ || missing.empty());
   uploadBricks(missing);
-  stats_.uploadedBricks = static_cast<std::int64_t>(missing.size());
+  stats_.uploadedBricks = uploaded + static_cast<std::int64_t>(missing.size());
   writePageTable();
   // Per leaf 0 where active, else its distance to the nearest active leaf (gpu/leaf_distance.h);
   // again only when the active leaves changed (an update for the view alone keeps them).

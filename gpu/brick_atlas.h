@@ -95,6 +95,17 @@ class BrickAtlas {
   // Levels built elsewhere (e.g. loaded from the cache): levels[0] must be the scan's level 1.
   void setLevels(std::vector<sparse::Volume> coarser);
 
+  // The identity layout: every brick of the scan is resident at level 0 in the slot of its own
+  // index (the slot grid is the brick grid), so the shader finds a position's slot without the
+  // page table (volume_atlas.glsl, ATLAS_IDENTITY; on llvmpipe a page-table fetch is 4-9 % of a
+  // dvr sample, bench/RESULTS.md). Taken by update() where allowed, maxSlots() holds every brick
+  // and their slots come to at most kIdentityMaxBytes; the page table stays valid (every brick
+  // resident, as cached bricks are). All bricks are uploaded by the first update, in view or
+  // not, and a TF change uploads nothing. Not allowed: the paged policy whatever the scan's size.
+  static constexpr std::int64_t kIdentityMaxBytes = std::int64_t(256) << 20;
+  void allowIdentityLayout(bool allowed) { identityAllowed_ = allowed; }
+  bool identityLayout() const { return identity_; }
+
   int brickVoxels() const { return brickVoxels_; }
   int slotStride() const { return brickVoxels_ + 2 * kApron; }
   const std::array<int, 3>& bricks() const { return bricks_; }
@@ -131,6 +142,8 @@ class BrickAtlas {
   void writePageTable();
 
   void allocate(std::int64_t slots);
+  bool identityFits() const;
+  void allocateIdentity();  // the identity layout, every brick uploaded
   void dropTextures();  // the atlas and the gradient atlas (the next update allocates again)
   std::array<int, 3> slotCoords(std::int64_t slot) const;
   std::array<int, 3> slotGrid(std::int64_t wanted) const;
@@ -152,6 +165,7 @@ class BrickAtlas {
   std::vector<std::uint8_t> occupancyOf_;  // the active leaves the occupancy texture was made from
   unsigned atlas_ = 0, pageTable_ = 0, occupancy_ = 0, gradientAtlas_ = 0;
   bool gradients_ = false;
+  bool identity_ = false, identityAllowed_ = true;
   BrickAtlasStats stats_;
 };
 

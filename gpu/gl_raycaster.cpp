@@ -414,7 +414,8 @@ std::array<float, 3> GlRaycaster::isoColour(const render::RenderParams& params) 
 
 // The program of the frame's units; each unit's C++ part sets its uniforms and textures.
 void GlRaycaster::bindUnits(const render::RenderParams& params, const render::FrameGeometry& g) {
-  const std::vector<RaycastUnitUse> units = raycastUnits(params);
+  const std::vector<RaycastUnitUse> units =
+      raycastUnits(params, atlas_->identityLayout() ? AtlasLayout::Identity : AtlasLayout::Paged);
   const ShaderRecipe recipe = raycastRecipe(units, params);
   const LinkedProgram& program = programs_.linked(raycastVertexRecipe(), recipe);
   glUseProgram(program.id);

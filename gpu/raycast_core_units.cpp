@@ -47,22 +47,39 @@ const RaycastUnit& rayGeometryUnit() {
   return unit;
 }
 
+namespace {
+
+void bindVolumeAtlas(const RaycastFrame& f, UniformWriter& w) {
+  const auto atlasSize = f.atlas.atlasSize();
+  const auto& dims = f.volume.scan().dims;
+  w.set("uAtlasSize", float(atlasSize[0]), float(atlasSize[1]), float(atlasSize[2]));
+  w.set("uDims", float(dims[0]), float(dims[1]), float(dims[2]));
+  w.set("uBrickVoxels", float(f.atlas.brickVoxels()));
+  w.set("uSlotStride", float(f.atlas.slotStride()));
+  w.texture("uAtlas", f.atlas.atlasTexture());
+  w.texture("uPageTable", f.atlas.pageTableTexture());
+}
+
+}  // namespace
+
 const RaycastUnit& volumeAtlasUnit() {
   static const RaycastUnit unit{
       "volume_atlas.glsl", {"uAtlas", "uPageTable"},
       [](const render::RenderParams&, std::vector<std::string>* out) {
         out->push_back("APRON " + std::to_string(BrickAtlas::kApron));
       },
-      [](const RaycastFrame& f, UniformWriter& w) {
-        const auto atlasSize = f.atlas.atlasSize();
-        const auto& dims = f.volume.scan().dims;
-        w.set("uAtlasSize", float(atlasSize[0]), float(atlasSize[1]), float(atlasSize[2]));
-        w.set("uDims", float(dims[0]), float(dims[1]), float(dims[2]));
-        w.set("uBrickVoxels", float(f.atlas.brickVoxels()));
-        w.set("uSlotStride", float(f.atlas.slotStride()));
-        w.texture("uAtlas", f.atlas.atlasTexture());
-        w.texture("uPageTable", f.atlas.pageTableTexture());
-      }};
+      bindVolumeAtlas};
+  return unit;
+}
+
+const RaycastUnit& volumeAtlasIdentityUnit() {
+  static const RaycastUnit unit{
+      "volume_atlas.glsl", {"uAtlas", "uPageTable"},
+      [](const render::RenderParams&, std::vector<std::string>* out) {
+        out->push_back("APRON " + std::to_string(BrickAtlas::kApron));
+        out->push_back("ATLAS_IDENTITY");
+      },
+      bindVolumeAtlas};
   return unit;
 }
 

@@ -2,14 +2,15 @@
 
 namespace ctvdb::gpu {
 
-std::vector<RaycastUnitUse> raycastUnits(const render::RenderParams& params) {
+std::vector<RaycastUnitUse> raycastUnits(const render::RenderParams& params, AtlasLayout layout) {
   const render::RenderModeInfo& m = render::modeInfo(params.mode);
   const ClassifyUnit classify = classifyUnit(m.classification, params.preintegrated && m.preintegrable);
   const bool normal = m.shaded || m.gmModulated;  // lit, or modulated by |gradient| (not in the clip layer)
   const bool gradient = normal || classify.usesGradient;
   const bool illuminatedClip = params.clip.enabled && params.clip.illuminated && m.shaded;
   const bool loopShading = !classify.shadesAfterLoop;
-  std::vector<RaycastUnitUse> u = {{&rayGeometryUnit()}, {&volumeAtlasUnit()}};
+  std::vector<RaycastUnitUse> u = {
+      {&rayGeometryUnit()}, {layout == AtlasLayout::Identity ? &volumeAtlasIdentityUnit() : &volumeAtlasUnit()}};
   if (params.skipping) u.push_back({&occupancySkipUnit()});
   if (params.jitter) u.push_back({&jitterUnit()});
   u.push_back({&classify.unit});
@@ -41,8 +42,8 @@ ShaderRecipe raycastRecipe(const std::vector<RaycastUnitUse>& units, const rende
 
 ShaderRecipe raycastVertexRecipe() { return {{}, {{"fullscreen.vert.glsl"}}, {}}; }
 
-ShaderRecipe raycastFragmentRecipe(const render::RenderParams& params) {
-  return raycastRecipe(raycastUnits(params), params);
+ShaderRecipe raycastFragmentRecipe(const render::RenderParams& params, AtlasLayout layout) {
+  return raycastRecipe(raycastUnits(params, layout), params);
 }
 
 }  // namespace ctvdb::gpu

@@ -16,12 +16,16 @@ struct RaycastUnitUse {
   bool fillsHooks = true;  // false: lends its functions only (ShaderUnitUse::fillsHooks)
 };
 
+// How the frame's brick atlas is laid out (gpu/brick_atlas.h): paged through the page table, or
+// the identity layout, where the shader finds a brick's slot without it.
+enum class AtlasLayout { Paged, Identity };
+
 // The units of a frame, in composition order, the main template last.
-std::vector<RaycastUnitUse> raycastUnits(const render::RenderParams& params);
+std::vector<RaycastUnitUse> raycastUnits(const render::RenderParams& params, AtlasLayout layout = AtlasLayout::Paged);
 // The recipe of those units: their files, their defines, their samplers in order.
 ShaderRecipe raycastRecipe(const std::vector<RaycastUnitUse>& units, const render::RenderParams& params);
 
 ShaderRecipe raycastVertexRecipe();
-ShaderRecipe raycastFragmentRecipe(const render::RenderParams& params);
+ShaderRecipe raycastFragmentRecipe(const render::RenderParams& params, AtlasLayout layout = AtlasLayout::Paged);
 
 }  // namespace ctvdb::gpu

@@ -27,6 +27,7 @@ struct RaycastUnit {
 const RaycastUnit& mainTemplateUnit();   // raycast_main.frag.glsl: step, early termination, background
 const RaycastUnit& rayGeometryUnit();    // ray_geometry.glsl: the camera's rays, the ray box
 const RaycastUnit& volumeAtlasUnit();    // volume_atlas.glsl: the brick cache
+const RaycastUnit& volumeAtlasIdentityUnit();  // the same, ATLAS_IDENTITY: no page-table lookups
 const RaycastUnit& occupancySkipUnit();  // occupancy_skip.glsl: empty-space skipping
 const RaycastUnit& jitterUnit();         // jitter.glsl
 const RaycastUnit& compositeUnit();      // composite.glsl: straight colour, opacity-corrected

@@ -24,12 +24,20 @@ Brick brickAt(vec3 p) {
   vec3 pc = clamp(p, vec3(0.0), uDims - 1.0);
   Brick b;
   b.id = ivec3(floor(pc / uBrickVoxels));
+#ifdef ATLAS_IDENTITY
+  // The identity layout (gpu/brick_atlas.h): every brick resident at level 0 in the slot of its
+  // own index, which is what the page table holds; the same base, bit for bit, with no fetch.
+  b.resident = true;
+  b.invScale = 1.0;
+  b.base = vec3(b.id) * (uSlotStride - uBrickVoxels) + (float(APRON) + 0.5);
+#else
   uvec4 e = texelFetch(uPageTable, b.id, 0);
   b.resident = e.w != 0u;
   int level = max(int(e.w) - 1, 0);
   b.invScale = 1.0 / float(1 << level);
   b.base = vec3(e.xyz) * uSlotStride + float(APRON) + 0.5 - vec3(b.id >> level) * uBrickVoxels +
            (0.5 * b.invScale - 0.5);
+#endif
   return b;
 }
 

@@ -326,6 +326,7 @@ TEST_F(AtlasBudgetTest, AZoomedInViewShowsFinerLevelsAndOrbitingChoosesAgain) {
 TEST_F(AtlasBudgetTest, AnOrbitAtAnAmpleBudgetUploadsEachBrickOnce) {
   const Scene& s = scene();
   GlRaycaster gl(s.volume, s.stats, 16);
+  gl.atlas().allowIdentityLayout(false);  // the paged policy: this small scene would be laid out whole
   gl.setTransferFunction(io::transferFunctionPreset("part"));
   std::int64_t uploads = 0, firstView = 0, active = 0;
   for (double azimuth = 35; azimuth < 395; azimuth += 40) {

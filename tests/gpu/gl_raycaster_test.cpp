@@ -240,6 +240,40 @@ TEST_F(GlTest, SkippingDoesNotChangeTheImage) {
   }
 }
 
+// The identity layout (gpu/brick_atlas.h): a scan whose bricks all fit is laid out brick by brick,
+// each in the slot of its own index, found without the page table, every brick uploaded at
+// once. Its image is the paged atlas's within 1 of 255 (a sample's atlas coordinate, and so its
+// rounding, moves with its slot); skipping does not change it, and a TF change uploads nothing.
+TEST_F(GlTest, IdentityLayoutDrawsThePagedImage) {
+  const sparse::Volume v = phantomVolume();
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster identity(v, stats, 8), paged(v, stats, 8);  // leaf-sized bricks: many seams
+  paged.atlas().allowIdentityLayout(false);
+  const io::TransferFunction1D tf = io::transferFunctionPreset("part");
+  identity.setTransferFunction(tf);
+  paged.setTransferFunction(tf);
+  identity.render(smallFrame(render::RenderMode::Dvr, 0));
+  paged.render(smallFrame(render::RenderMode::Dvr, 0));
+  ASSERT_TRUE(identity.atlas().identityLayout());
+  ASSERT_FALSE(paged.atlas().identityLayout());
+  const auto& bricks = identity.atlas().bricks();
+  const std::int64_t all = std::int64_t(bricks[0]) * bricks[1] * bricks[2];
+  EXPECT_EQ(identity.atlas().stats().residentBricks, all);
+  EXPECT_EQ(identity.atlas().stats().atlasBytes, all * identity.atlas().stats().slotBytes);
+  for (render::RenderMode m : kModes) {
+    render::RenderParams p = smallFrame(m, 21000);
+    const Image a = identity.render(p), b = paged.render(p);
+    EXPECT_GT(coverage(a), 0.05) << toString(m);
+    EXPECT_LE(maxDifference(a, b), 1) << toString(m);
+    p.skipping = false;
+    EXPECT_EQ(maxDifference(identity.render(p), a), 0) << toString(m);
+  }
+  identity.setTransferFunction(io::transferFunctionPreset("dense"));
+  identity.render(smallFrame(render::RenderMode::Dvr, 0));
+  EXPECT_EQ(identity.atlas().stats().uploadedBricks, 0);
+  EXPECT_TRUE(identity.atlas().identityLayout());
+}
+
 TEST_F(GlTest, BrickedEqualsUnbricked) {
   const sparse::Volume v = phantomVolume();
   const sparse::LeafStats stats = sparse::computeLeafStats(v);
