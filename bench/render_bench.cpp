@@ -111,8 +111,10 @@ nlohmann::json vtkRun(const sparse::Volume& v, const io::TransferFunction1D& tf,
   j["light"] = {p.light.ka, p.light.kd, p.light.ks, p.light.shininess};
   io::writeFileAtomically(dir + "/frame.json", j.dump());
   const std::string out = dir + "/result.json";
-  const std::string cmd = "xvfb-run -a /usr/bin/python3 " + script + " " + dir + "/frame.json " + out + " >" + dir +
-                          "/vtk.log 2>&1";
+  // -noreset: each mapper's window is its own X client, and a server that resets when the last
+  // one leaves refused the next one now and then ("bad X server connection").
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1024x24 -noreset' /usr/bin/python3 " + script + " " + dir +
+                          "/frame.json " + out + " >" + dir + "/vtk.log 2>&1";
   const int rc = std::system(cmd.c_str());
   nlohmann::json result;
   std::ifstream in(out);
