@@ -37,7 +37,7 @@ if (t >= leafExit) {
   vec3 lo = (vec3(leaf) - r) * side;
   float size = (2.0 * r + 1.0) * side;
   if (!b.resident) {
-    lo = floor(clamp(p, vec3(0.0), uDims - 1.0) / uBrickVoxels) * uBrickVoxels;
+    lo = vec3(b.id) * uBrickVoxels;  // the brick's cell, as brickAt found it
     size = uBrickVoxels;
   }
   float tExit = boxExit(p0, invD, lo, size);
