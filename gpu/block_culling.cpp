@@ -33,14 +33,13 @@ void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo
   }
 }
 
-namespace {
-
-// The value range of each block and its 26 neighbours.
-void dilatedRange(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi) {
-  *lo = stats.minValue;
-  *hi = stats.maxValue;
-  dilateOverNeighbours(stats, lo, hi);
+BlockRanges neighbourhoodRanges(const sparse::LeafStats& stats) {
+  BlockRanges r{stats.minValue, stats.maxValue};
+  dilateOverNeighbours(stats, &r.lo, &r.hi);
+  return r;
 }
+
+namespace {
 
 
 double normalized(double v, double vmin, double vmax) {
@@ -68,23 +67,21 @@ bool OpacitySat1D::anyVisible(double tMin, double tMax) const {
   return sum_[hi + 1] - sum_[lo] > 0;
 }
 
-std::vector<std::uint8_t> activeBlocks(const sparse::LeafStats& stats, const OpacitySat1D& sat, double vmin,
-                                       double vmax) {
-  std::vector<float> lo, hi;
-  dilatedRange(stats, &lo, &hi);
+std::vector<std::uint8_t> activeBlocks(const BlockRanges& ranges, const OpacitySat1D& sat, double vmin, double vmax) {
+  const auto& lo = ranges.lo;
+  const auto& hi = ranges.hi;
   std::vector<std::uint8_t> active(lo.size(), 0);
   for (std::size_t i = 0; i < lo.size(); ++i)
     active[i] = sat.anyVisible(normalized(lo[i], vmin, vmax), normalized(hi[i], vmin, vmax)) ? 1 : 0;
   return active;
 }
 
-std::vector<std::uint8_t> activeBlocksIso(const sparse::LeafStats& stats, double isoValue) {
-  std::vector<float> lo, hi;
-  dilatedRange(stats, &lo, &hi);
-  std::vector<std::uint8_t> active(lo.size(), 0);
+std::vector<std::uint8_t> activeBlocksIso(const BlockRanges& ranges, double isoValue) {
+  const auto& hi = ranges.hi;
+  std::vector<std::uint8_t> active(hi.size(), 0);
   // Not lo <= iso <= hi: a ray that starts inside material (at a clip face or the volume's face)
   // hits at its first sample, so a block wholly above the iso value must stay active too.
-  for (std::size_t i = 0; i < lo.size(); ++i) active[i] = isoValue <= hi[i] ? 1 : 0;
+  for (std::size_t i = 0; i < hi.size(); ++i) active[i] = isoValue <= hi[i] ? 1 : 0;
   return active;
 }
 

@@ -3,9 +3,11 @@
 //
 // The table counts the lookup-table entries with non-zero opacity, so a query is an exact
 // integer difference. A block is active when any entry its value range touches is visible —
-// including the entries a linear lookup interpolates with — over the block and its 26 neighbours
-// (a trilinear sample near a face blends the neighbour's voxels). Iso mode: a block is active when
-// its or a neighbour's max reaches the iso value (a ray starting inside material hits at once).
+// including the entries a linear lookup interpolates with. The range is over what the mode's
+// samples in the block read: for a trilinear sample, the block's voxels and the first layer of
+// its upper neighbours (gpu/sample_support.h); for a pre-integrated segment, which reaches back
+// a step into any neighbour, the block and its 26 neighbours. Iso mode: a block is active when
+// the max of its range reaches the iso value (a ray starting inside material hits at once).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -30,8 +32,17 @@ class OpacitySat1D {
 // the scan's border), in place; separable along each axis.
 void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi);
 
+// Per block (LeafStats order), a range of values as read.
+struct BlockRanges {
+  std::vector<float> lo, hi;
+};
+
+// The range of each block and its 26 neighbours: what a pre-integrated segment, or a gradient,
+// of a sample in the block can read.
+BlockRanges neighbourhoodRanges(const sparse::LeafStats& stats);
+
 // Per block (LeafStats order): 1 if active. vmin/vmax: the scan's value range.
-std::vector<std::uint8_t> activeBlocks(const sparse::LeafStats& stats, const OpacitySat1D& sat, double vmin, double vmax);
-std::vector<std::uint8_t> activeBlocksIso(const sparse::LeafStats& stats, double isoValue);
+std::vector<std::uint8_t> activeBlocks(const BlockRanges& ranges, const OpacitySat1D& sat, double vmin, double vmax);
+std::vector<std::uint8_t> activeBlocksIso(const BlockRanges& ranges, double isoValue);
 
 }  // namespace ctvdb::gpu

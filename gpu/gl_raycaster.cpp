@@ -15,6 +15,7 @@
 #include "gpu/draw_lock.h"
 #include "gpu/leaf_size.h"
 #include "gpu/preintegration.h"
+#include "gpu/sample_support.h"
 #include "gpu/raycast_frame.h"
 #include "gpu/raycast_program.h"
 #include "render/frame_geometry.h"
@@ -272,7 +273,7 @@ std::string GlRaycaster::activeLeavesKey(const render::RenderParams& params,
         std::snprintf(buffer, sizeof(buffer), "iso:%.17g", params.isoValue);
         key = buffer;
         break;
-      case C::Tf1d: key = "tf:" + std::to_string(tfVersion_); break;
+      case C::Tf1d: key = (params.preintegrated ? "tf-segments:" : "tf:") + std::to_string(tfVersion_); break;
       case C::DensityGradient: key = "tf2d:" + std::to_string(tf2dVersion_); break;
       case C::LhPair: key = "lh:" + std::to_string(tf2dVersion_) + ":" + std::to_string(auxVersion_); break;
       case C::FeatureSize:
@@ -313,8 +314,11 @@ std::vector<std::uint8_t> GlRaycaster::visibleLeaves(const render::RenderParams&
   std::vector<float> alpha(table_.size());
   for (std::size_t i = 0; i < table_.size(); ++i) alpha[i] = table_[i][3];
   switch (render::modeInfo(params.mode).classification) {
-    case C::IsoSurface: return activeBlocksIso(stats_, params.isoValue);
-    case C::Tf1d: return activeBlocks(stats_, OpacitySat1D(alpha), vmin, vmax);
+    case C::IsoSurface: return activeBlocksIso(*supportRanges_, params.isoValue);
+    case C::Tf1d:
+      // A pre-integrated segment reaches back a step, into any neighbour of the sample's leaf.
+      if (params.preintegrated) return activeBlocks(neighbourhoodRanges(stats_), OpacitySat1D(alpha), vmin, vmax);
+      return activeBlocks(*supportRanges_, OpacitySat1D(alpha), vmin, vmax);
     case C::DensityGradient: return activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
     case C::LhPair:
       if (!lhRanges_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
@@ -354,6 +358,10 @@ void GlRaycaster::updateActiveLeaves(const render::RenderParams& params) {
     eyeKey_ = eyeKey;
     return;
   }
+  const auto classification = render::modeInfo(params.mode).classification;
+  if (culling_ && !supportRanges_ &&
+      (classification == render::Classification::IsoSurface || classification == render::Classification::Tf1d))
+    supportRanges_ = sampleSupportRanges(volume_, stats_);
   std::vector<std::uint8_t> active = visibleLeaves(params);
   const auto& n = atlas_->leaves();
   const auto& lo = reached[0];

@@ -10,6 +10,7 @@
 
 #include "gpu/aux_texture.h"
 #include "gpu/aux_volumes.h"
+#include "gpu/block_culling.h"
 #include "gpu/block_culling_lh_fs.h"
 #include "gpu/brick_atlas.h"
 #include "gpu/gpu_memory.h"
@@ -143,6 +144,7 @@ class GlRaycaster {
   AuxTextureInfo aux_;                           // what lhTexture_ / sizeBinTexture_ hold
   std::optional<LhLeafRanges> lhRanges_;         // lh modes' per-leaf ranges, of the texture's level
   std::optional<SizeBinLeafRanges> binRanges_;   // fs modes'
+  std::optional<BlockRanges> supportRanges_;     // iso and 1D TF modes' per-leaf ranges (gpu/sample_support.h)
   int auxVersion_ = 0;
   bool culling_ = true;
   bool frustumCulling_ = true;

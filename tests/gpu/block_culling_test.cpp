@@ -1,6 +1,9 @@
 // Block culling against brute force: a block that any voxel or trilinear sample of its
 // neighbourhood makes visible must be active (no false negatives), and hidden air stays culled.
+// The blocks' sample support (gpu/sample_support.h) is the brute-force range of the voxels its
+// samples read, and a block is active with it exactly where one of its samples is visible.
 #include "gpu/block_culling.h"
+#include "gpu/sample_support.h"
 
 #include <gtest/gtest.h>
 
@@ -76,7 +79,7 @@ TEST(BlockCulling, NoFalseNegativesOnRandomScansAndTfs) {
     const io::TransferFunction1D tf = randomTf(rng);
     std::vector<float> alpha;
     for (const auto& e : tf.lookupTable(vmin, vmax)) alpha.push_back(e[3]);
-    const auto active = gpu::activeBlocks(stats, OpacitySat1D(alpha), vmin, vmax);
+    const auto active = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), OpacitySat1D(alpha), vmin, vmax);
     ASSERT_EQ(static_cast<std::int64_t>(active.size()), stats.size());
     const auto norm = [&](double v) { return (v - vmin) / (vmax - vmin); };
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -126,7 +129,7 @@ TEST(BlockCulling, HiddenAirStaysCulled) {
   ASSERT_EQ(vmin, 0.0);
   std::vector<float> alpha;
   for (const auto& e : io::transferFunctionPreset("part").lookupTable(vmin, vmax)) alpha.push_back(e[3]);
-  const auto active = gpu::activeBlocks(stats, OpacitySat1D(alpha), vmin, vmax);
+  const auto active = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), OpacitySat1D(alpha), vmin, vmax);
   // Material in blocks 0..1 per axis: blocks 0..2 are active (neighbours), 3..4 are pure air.
   int count = 0;
   for (std::int64_t bz = 0; bz < 5; ++bz)
@@ -137,8 +140,14 @@ TEST(BlockCulling, HiddenAirStaysCulled) {
         count += active[stats.index(bx, by, bz)];
       }
   EXPECT_EQ(count, 27);
+  // By the samples' support, block 2 is air too: its samples read voxels 16..24 only.
+  const auto support = gpu::activeBlocks(gpu::sampleSupportRanges(volume, stats), OpacitySat1D(alpha), vmin, vmax);
+  for (std::int64_t bz = 0; bz < 5; ++bz)
+    for (std::int64_t by = 0; by < 5; ++by)
+      for (std::int64_t bx = 0; bx < 5; ++bx)
+        EXPECT_EQ(support[stats.index(bx, by, bz)] != 0, bx <= 1 && by <= 1 && bz <= 1) << bx << "," << by << "," << bz;
   // Transparent everywhere: nothing is active.
-  const auto none = gpu::activeBlocks(stats, OpacitySat1D(std::vector<float>(256, 0.0f)), vmin, vmax);
+  const auto none = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), OpacitySat1D(std::vector<float>(256, 0.0f)), vmin, vmax);
   EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
 }
 
@@ -149,7 +158,7 @@ TEST(BlockCulling, IsoBlocksReachTheIsoValueInTheirNeighbourhood) {
   const sparse::Volume volume = sparse::ingest(source);
   const sparse::LeafStats stats = sparse::computeLeafStats(volume);
   for (double iso : {0.0, 250.0, 499.5, 1000.0}) {
-    const auto active = gpu::activeBlocksIso(stats, iso);
+    const auto active = gpu::activeBlocksIso(gpu::neighbourhoodRanges(stats), iso);
     for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
       for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
         for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
@@ -162,6 +171,108 @@ TEST(BlockCulling, IsoBlocksReachTheIsoValueInTheirNeighbourhood) {
                 hi = std::max(hi, d.at(x, y, z));
               }
           EXPECT_EQ(active[stats.index(bx, by, bz)] != 0, iso <= hi) << iso << " " << bx << "," << by << "," << bz;
+        }
+  }
+}
+
+namespace {
+
+// The brute-force range of the voxels a sample of block b reads: 8b .. 8b + 8 per axis, clamped
+// to the scan (a sample at p, clamped, is block floor(p) >> 3's and blends floor(p) and floor(p) + 1).
+void supportRange(const Dense& d, const std::int64_t b[3], double* lo, double* hi) {
+  *lo = 1e300;
+  *hi = -1e300;
+  for (std::int64_t z = 8 * b[2]; z <= std::min(8 * b[2] + 8, d.info.dims[2] - 1); ++z)
+    for (std::int64_t y = 8 * b[1]; y <= std::min(8 * b[1] + 8, d.info.dims[1] - 1); ++y)
+      for (std::int64_t x = 8 * b[0]; x <= std::min(8 * b[0] + 8, d.info.dims[0] - 1); ++x) {
+        *lo = std::min(*lo, d.at(x, y, z));
+        *hi = std::max(*hi, d.at(x, y, z));
+      }
+}
+
+}  // namespace
+
+TEST(SampleSupport, RangesAreTheVoxelsItsSamplesRead) {
+  std::mt19937 rng(2024);
+  for (const std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{21, 19, 13}, {16, 24, 8}, {9, 40, 33}}) {
+    const Dense d = randomScan(rng, dims);
+    io::MemorySource<std::uint16_t> source(d.info, d.v);
+    const sparse::Volume volume = sparse::ingest(source);
+    const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+    const gpu::BlockRanges r = gpu::sampleSupportRanges(volume, stats);
+    ASSERT_EQ(static_cast<std::int64_t>(r.lo.size()), stats.size());
+    ASSERT_EQ(static_cast<std::int64_t>(r.hi.size()), stats.size());
+    int wider = 0;
+    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+          const std::int64_t b[3] = {bx, by, bz};
+          double lo, hi;
+          supportRange(d, b, &lo, &hi);
+          const std::int64_t i = stats.index(bx, by, bz);
+          EXPECT_EQ(r.lo[i], lo) << bx << "," << by << "," << bz;
+          EXPECT_EQ(r.hi[i], hi) << bx << "," << by << "," << bz;
+          wider += r.lo[i] < stats.minValue[i] || r.hi[i] > stats.maxValue[i];
+        }
+    EXPECT_GT(wider, 0) << "no block's support reached past its own voxels";
+  }
+}
+
+// An int16 scan is stored offset by 32768: the support is in values as read, like the statistics.
+TEST(SampleSupport, RangesAreValuesAsRead) {
+  io::ScanInfo info;
+  info.dims = {12, 8, 8};
+  info.type = io::VoxelType::Int16;
+  std::vector<std::int16_t> v(12 * 8 * 8, -1000);
+  v[(3 * 8 + 2) * 12 + 8] = 500;  // x = 8: block 1's voxel, block 0's upper layer
+  io::MemorySource<std::int16_t> source(info, v);
+  const sparse::Volume volume = sparse::ingest(source);
+  const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+  const gpu::BlockRanges r = gpu::sampleSupportRanges(volume, stats);
+  EXPECT_EQ(stats.maxValue[0], -1000.0f);
+  EXPECT_EQ(r.lo[0], -1000.0f);
+  EXPECT_EQ(r.hi[0], 500.0f);
+  EXPECT_EQ(r.hi[1], 500.0f);
+}
+
+// With the support, a block is active exactly where a trilinear sample of its cells can be
+// visible by the ranges: no false negatives, and every active block holds a visible voxel of its support.
+TEST(SampleSupport, ActiveWhereItsSamplesCanBeVisible) {
+  std::mt19937 rng(777);
+  for (int trial = 0; trial < 6; ++trial) {
+    SCOPED_TRACE(trial);
+    const Dense d = randomScan(rng, {21, 19, 13});
+    io::MemorySource<std::uint16_t> source(d.info, d.v);
+    const sparse::Volume volume = sparse::ingest(source);
+    const sparse::LeafStats stats = sparse::computeLeafStats(volume);
+    const double vmin = volume.info().minValue, vmax = volume.info().maxValue;
+    const io::TransferFunction1D tf = randomTf(rng);
+    std::vector<float> alpha;
+    for (const auto& e : tf.lookupTable(vmin, vmax)) alpha.push_back(e[3]);
+    const OpacitySat1D sat(alpha);
+    const auto active = gpu::activeBlocks(gpu::sampleSupportRanges(volume, stats), sat, vmin, vmax);
+    const auto wide = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), sat, vmin, vmax);
+    const auto norm = [&](double v) { return (v - vmin) / (vmax - vmin); };
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+          const std::int64_t b[3] = {bx, by, bz};
+          const std::int64_t i = stats.index(bx, by, bz);
+          double lo, hi;
+          supportRange(d, b, &lo, &hi);
+          EXPECT_EQ(active[i] != 0, sat.anyVisible(norm(lo), norm(hi))) << bx << "," << by << "," << bz;
+          EXPECT_LE(active[i], wide[i]) << "the support is within the neighbourhood";
+          if (active[i]) continue;
+          // Trilinear samples of the block's cells: [8b, 8b + 8) per axis, clamped to the scan.
+          for (int s = 0; s < 400; ++s) {
+            double p[3];
+            for (int a = 0; a < 3; ++a)
+              p[a] = std::min(8.0 * b[a] + 8.0 * u(rng) * 0.9999, static_cast<double>(d.info.dims[a] - 1));
+            double value = 0, gm = 0;
+            d.sample(p, &value, &gm);
+            ASSERT_EQ(lutAlpha(alpha, norm(value)), 0.0) << "a culled block's sample is visible: " << bx << "," << by << "," << bz;
+          }
         }
   }
 }
