@@ -9,5 +9,5 @@ vec4 classify(float texel) {
 }
 
 #pragma ctvdb section classify
-vec4 c = classify(texel);
+c = classify(texel);
 if (!(c.a > 0.0)) continue;

@@ -13,5 +13,5 @@ vec4 classify2d(float texel, float g) {
 
 #pragma ctvdb section classify
 // Classified by density and gradient magnitude; the clip layer only replaces the normal.
-vec4 c = classify2d(texel, safeLength(gradientAt(b, p)) * uGradientMaxInv);
+c = classify2d(texel, safeLength(gradientAt(b, p)) * uGradientMaxInv);
 if (!(c.a > 0.0)) continue;

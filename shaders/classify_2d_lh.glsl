@@ -17,5 +17,5 @@ vec4 classifyLh(vec3 p) {
 }
 
 #pragma ctvdb section classify
-vec4 c = classifyLh(p);
+c = classifyLh(p);
 if (!(c.a > 0.0)) continue;

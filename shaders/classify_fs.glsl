@@ -19,5 +19,5 @@ vec4 classifyFs(float texel, vec3 p) {
 }
 
 #pragma ctvdb section classify
-vec4 c = classifyFs(texel, p);
+c = classifyFs(texel, p);
 if (!(c.a > 0.0)) continue;

@@ -30,7 +30,7 @@ int kPrev = -2;
 #pragma ctvdb section classify
 float tBack = normalizedDensity(texel);
 bool prevValid = kPrev == k - 1;
-vec4 c = classifySegment(prevValid ? tPrev : tBack, tBack);
+c = classifySegment(prevValid ? tPrev : tBack, tBack);
 // Shading takes the gradient at the segment's midpoint (its own brick: rarely another one).
 if (prevValid) {
   pShade = p - (0.5 * uStep) * d;

@@ -9,15 +9,16 @@
 //              dir, t0, t1, entryAxis, entrySign (the clip face the ray enters by), j (the
 //              jitter offset, 0 unless set here), p0, d (the ray in index space: p0 + t * d),
 //              invD, acc (premultiplied RGBA, front to back), b, brickExit.
-//   sample     per sample k at ray parameter t, index position p, b its brick (with
-//              USE_SKIPPING the unit defining it looks b up: occupancy_skip.glsl, at each leaf):
-//              may step over it (continue; k may move on). Bricks not in the cache are stepped
-//              over after this hook.
-//   classify   texel (the trilinear texel value at p) is known: set vec4 c, the sample's colour
-//              (straight; pre-integration: premultiplied), and continue when it is clear. May
-//              move the shading position bShade / pShade (pre-integration: the segment's
-//              midpoint). May instead end the ray (iso: break).
-//   shade      light and modulate c (may continue when it becomes clear).
+//   sample     (inner loop) per sample k at ray parameter t, index position p, b its brick
+//              (with USE_SKIPPING the unit defining it looks b up: occupancy_skip.glsl, at each
+//              leaf): may step over it (continue; k may move on). Bricks not in the cache are
+//              stepped over after this hook.
+//   classify   (inner loop) texel (the trilinear texel value at p) is known: set c (declared
+//              here), the sample's colour (straight; pre-integration: premultiplied), and
+//              continue when it is clear. May move the shading position bShade / pShade
+//              (pre-integration: the segment's midpoint). May instead end the ray (iso: break).
+//   shade      (outer loop, visible samples only) light and modulate c (may continue when it
+//              becomes clear: the ray goes on at the next sample).
 //   composite  add c to acc. The ray then ends when acc.a reaches uEarlyTermination.
 //   post       after the last sample: may set acc (iso: the lit hit).
 // The details follow gpu/reference_raycaster.cpp's notes.
@@ -43,25 +44,39 @@ void main() {
     Brick b;
     float brickExit = -1.0;
     #pragma ctvdb hook setup
-    for (int k = 0;; ++k) {
-      float t = t0 + (float(k) + j) * uStep;
-      if (!(t <= t1)) break;
-      vec3 p = p0 + t * d;
+    // Two loops: the inner one steps to the next sample the classification leaves visible, the
+    // outer one shades and composites it. llvmpipe runs every statement of a loop body at every
+    // iteration, taken or not (bench/RESULTS.md), so shading in the inner loop would cost every
+    // clear sample a gradient; this way only the visible ones pay (the same image).
+    int k = 0;
+    float t, texel;
+    vec3 p, pShade;
+    Brick bShade;
+    vec4 c;
+    for (;; ++k) {
+      bool visible = false;
+      for (;; ++k) {
+        t = t0 + (float(k) + j) * uStep;
+        if (!(t <= t1)) break;
+        p = p0 + t * d;
 #ifndef USE_SKIPPING
-      // The brick of the sample, looked up when the ray leaves the last one's. With skipping,
-      // occupancy_skip.glsl looks it up with the leaf instead: llvmpipe runs every branch of the
-      // loop at every sample, taken or not (bench/RESULTS.md), so one lookup branch, not two.
-      if (t >= brickExit) {
-        b = brickAt(p);
-        brickExit = cellExit(p0, invD, p, uBrickVoxels);
-      }
+        // The brick of the sample, looked up when the ray leaves the last one's. With skipping,
+        // occupancy_skip.glsl looks it up with the leaf instead: one lookup branch, not two.
+        if (t >= brickExit) {
+          b = brickAt(p);
+          brickExit = cellExit(p0, invD, p, uBrickVoxels);
+        }
 #endif
-      #pragma ctvdb hook sample
-      if (!b.resident) continue;
-      float texel = sampleBrick(b, p);
-      Brick bShade = b;  // where the sample is shaded
-      vec3 pShade = p;
-      #pragma ctvdb hook classify
+        #pragma ctvdb hook sample
+        if (!b.resident) continue;
+        texel = sampleBrick(b, p);
+        bShade = b;  // where the sample is shaded
+        pShade = p;
+        #pragma ctvdb hook classify
+        visible = true;
+        break;
+      }
+      if (!visible) break;
       #pragma ctvdb hook shade
       #pragma ctvdb hook composite
       if (acc.a >= uEarlyTermination) break;

@@ -325,7 +325,7 @@ TEST_F(ShaderGlTest, ACompileErrorNamesTheUnitAndItsLine) {
   test::TempDir dir;
   copyShaders(dir.path());
   ShaderFolder folder(dir.path());
-  ASSERT_TRUE(replaceIn(dir.file("classify_1d.glsl"), "vec4 c = classify(texel);", "vec4 c = classify(texel) +;"));
+  ASSERT_TRUE(replaceIn(dir.file("classify_1d.glsl"), "c = classify(texel);", "c = classify(texel) +;"));
   ASSERT_TRUE(replaceIn(dir.file("gradient.glsl"), "return vec3(", "return vec3x("));
   const int broken = lineOf(dir.file("classify_1d.glsl"), "classify(texel) +;");
   const int gradientLine = lineOf(dir.file("gradient.glsl"), "return vec3x(");
