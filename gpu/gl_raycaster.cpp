@@ -305,6 +305,56 @@ std::array<std::array<std::int64_t, 3>, 2> GlRaycaster::reachedLeaves(const rend
   return r;
 }
 
+namespace {
+
+// The first and last leaf per axis with active[leaf] != 0 (last < first: none).
+std::array<std::array<std::int64_t, 3>, 2> leafBounds(const std::vector<std::uint8_t>& active,
+                                                     const std::array<int, 3>& n) {
+  std::array<std::array<std::int64_t, 3>, 2> r{{{n[0], n[1], n[2]}, {-1, -1, -1}}};
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < n[2]; ++z)
+    for (std::int64_t y = 0; y < n[1]; ++y)
+      for (std::int64_t x = 0; x < n[0]; ++x, ++i) {
+        if (!active[i]) continue;
+        const std::int64_t c[3] = {x, y, z};
+        for (int a = 0; a < 3; ++a) {
+          r[0][a] = std::min(r[0][a], c[a]);
+          r[1][a] = std::max(r[1][a], c[a]);
+        }
+      }
+  return r;
+}
+
+}  // namespace
+
+// The box a visible sample can lie in: the ray box cut to the active leaves' cells, with a voxel
+// to spare (a sample belongs to the leaf of its position clamped to the scan, so the border
+// leaves' cells reach the volume's faces). The ray box itself without skipping, which samples
+// the empty space too; a box behind the camera where no leaf is active.
+RayBox GlRaycaster::occupiedBox(const render::RenderParams& params, const RayBox& box) const {
+  if (!params.skipping) return box;
+  const auto& scan = volume_.scan();
+  const auto& lo = activeBounds_[0];
+  const auto& hi = activeBounds_[1];
+  RayBox occupied = box;
+  bool empty = false;
+  for (int a = 0; a < 3; ++a) {
+    if (hi[a] < lo[a]) {
+      empty = true;
+      break;
+    }
+    const double first = double(lo[a] << kLeafLog2) - 1.0, last = double((hi[a] + 1) << kLeafLog2) + 1.0;
+    occupied.lo[a] = std::max(box.lo[a], scan.origin[a] + first * scan.spacing[a]);
+    occupied.hi[a] = std::min(box.hi[a], scan.origin[a] + last * scan.spacing[a]);
+    empty = empty || !(occupied.lo[a] <= occupied.hi[a]);
+  }
+  if (empty) {
+    const render::FrameGeometry g = render::frameGeometry(scan, params);
+    for (int a = 0; a < 3; ++a) occupied.lo[a] = occupied.hi[a] = g.eye[a] - 1e6 * g.forward[a];
+  }
+  return occupied;
+}
+
 // Per leaf, 1 where the mode's transfer function (or iso value) can make a sample visible.
 std::vector<std::uint8_t> GlRaycaster::visibleLeaves(const render::RenderParams& params) const {
   using C = render::Classification;
@@ -372,6 +422,7 @@ void GlRaycaster::updateActiveLeaves(const render::RenderParams& params) {
         if (x < lo[0] || x > hi[0] || y < lo[1] || y > hi[1] || z < lo[2] || z > hi[2])
           active[static_cast<std::size_t>((z * n[1] + y) * n[0] + x)] = 0;
   atlas_->update(active, &eye, frustumCulling_ ? &view : nullptr);
+  activeBounds_ = leafBounds(active, n);
   activeLeaves_ = std::move(active);
   activeKey_ = key;
   inView_ = std::move(inView);
@@ -428,17 +479,23 @@ void GlRaycaster::bindUnits(const render::RenderParams& params, const render::Fr
   const LinkedProgram& program = programs_.linked(raycastVertexRecipe(), recipe);
   glUseProgram(program.id);
   const RayBox box = rayBox(volume_.scan(), params, g);
+  const RayBox occupied = occupiedBox(params, box);
   const RaycastTextures textures{tfTexture_, tf2dTexture_, preintTexture_, lhTexture_, sizeBinTexture_};
-  const RaycastFrame frame{params, g, box, volume_, *atlas_, stats_.gradientMax, textures, aux_, isoColour(params)};
+  const RaycastFrame frame{params, g, box, occupied, volume_, *atlas_, stats_.gradientMax, textures, aux_, isoColour(params)};
   UniformWriter writer(program, recipe);
   for (const auto& use : units)
     if (use.unit->bind) use.unit->bind(frame, writer);
   writer.checkComplete();
 }
 
-void GlRaycaster::drawFullscreenTriangle(const render::FrameGeometry& g) {
+// The frame cleared to the background (what a ray with nothing on it composites to, and what
+// the pixels the shader discards show), then one triangle over the viewport.
+void GlRaycaster::drawFullscreenTriangle(const render::RenderParams& params, const render::FrameGeometry& g) {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, g.width, g.height);
+  const auto& bg = params.background;
+  glClearColor(bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]);
+  glClear(GL_COLOR_BUFFER_BIT);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
   glBindVertexArray(vao_);
@@ -458,7 +515,7 @@ void GlRaycaster::draw(const render::RenderParams& params) {
   const render::FrameGeometry g = render::frameGeometry(volume_.scan(), params);
   resizeTarget(g.width, g.height);
   bindUnits(params, g);
-  drawFullscreenTriangle(g);
+  drawFullscreenTriangle(params, g);
 }
 
 Image GlRaycaster::render(const render::RenderParams& params) {

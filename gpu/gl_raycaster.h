@@ -15,6 +15,7 @@
 #include "gpu/brick_atlas.h"
 #include "gpu/gpu_memory.h"
 #include "gpu/program_cache.h"
+#include "gpu/raycast_frame.h"
 #include "gpu/reference_raycaster.h"
 #include "io/transfer_function_1d.h"
 #include "render/frame_geometry.h"
@@ -111,7 +112,8 @@ class GlRaycaster {
   void updatePreintegration(const render::RenderParams& params);
   void resizeTarget(int width, int height);
   void bindUnits(const render::RenderParams& params, const render::FrameGeometry& g);
-  void drawFullscreenTriangle(const render::FrameGeometry& g);
+  void drawFullscreenTriangle(const render::RenderParams& params, const render::FrameGeometry& g);
+  RayBox occupiedBox(const render::RenderParams& params, const RayBox& box) const;
 
   // updateAuxTexture's parts: the finest level and format within `room` bytes, and the uploads.
   AuxTextureInfo auxLevelWithin(AuxKind kind, std::int64_t room) const;
@@ -150,6 +152,7 @@ class GlRaycaster {
   bool frustumCulling_ = true;
   std::int64_t budget_ = 0;
   std::vector<std::uint8_t> activeLeaves_;  // by the TF and clip box, for activeKey_
+  std::array<std::array<std::int64_t, 3>, 2> activeBounds_{};  // the first and last active leaf per axis (last < first: none)
   std::vector<std::uint8_t> inView_;        // bricks in the view frustum at the last atlas update
   std::string eyeKey_;
   render::GpuMemoryInfo gpuMemory_;

@@ -43,6 +43,8 @@ const RaycastUnit& rayGeometryUnit() {
         w.set("uViewport", g.width, g.height);
         w.set("uBoxMin", f.box.lo);
         w.set("uBoxMax", f.box.hi);
+        w.set("uOccupiedMin", f.occupied.lo);
+        w.set("uOccupiedMax", f.occupied.hi);
       }};
   return unit;
 }

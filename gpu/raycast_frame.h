@@ -37,6 +37,7 @@ struct RaycastFrame {
   const render::RenderParams& params;
   const render::FrameGeometry& geometry;
   const RayBox& box;
+  const RayBox& occupied;  // within box: where a visible sample can lie (GlRaycaster::occupiedBox)
   const sparse::Volume& volume;
   const BrickAtlas& atlas;
   double gradientMax;               // the scan's largest gradient magnitude (sparse::LeafStats)

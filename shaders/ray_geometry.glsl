@@ -3,6 +3,9 @@ uniform vec3 uEye, uForward, uRight, uUp;
 uniform float uTanHalfFovY, uAspect;
 uniform ivec2 uViewport;      // width, height
 uniform vec3 uBoxMin, uBoxMax; // world: the volume's box, or its intersection with the clip box
+// World, within uBoxMin/uBoxMax: the box of the leaves that can make a sample visible (a voxel to
+// spare), the ray box itself without skipping. A ray that misses it shows the background.
+uniform vec3 uOccupiedMin, uOccupiedMax;
 
 // Pixel (x, y), y = 0 the top row.
 vec3 rayDirection(int x, int y) {

@@ -35,6 +35,10 @@ void main() {
   vec4 acc = vec4(0.0);
   float t0, t1, entrySign;
   int entryAxis;
+  // A ray that misses the occupied box shows the background, which the framebuffer was cleared
+  // to: discarded before its first sample (llvmpipe then skips a block of such pixels whole,
+  // where a branch would still run every statement of the ray for them).
+  if (!intersectBox(uEye, dir, uOccupiedMin, uOccupiedMax, t0, t1, entryAxis, entrySign)) discard;
   if (intersectBox(uEye, dir, uBoxMin, uBoxMax, t0, t1, entryAxis, entrySign)) {
     float j = 0.0;
     vec3 p0 = (uEye - uOrigin) / uSpacing;  // the ray in index space: p0 + t * d

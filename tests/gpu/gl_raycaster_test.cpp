@@ -240,6 +240,42 @@ TEST_F(GlTest, SkippingDoesNotChangeTheImage) {
   }
 }
 
+// Rays that miss the box of the active leaves are discarded before their first sample and show
+// the background the frame was cleared to: with a background of its own (premultiplied by its
+// alpha, as the shader composites it) the image equals skipping off's, whose rays all run, and
+// the frame's corner (no ray meets the scan there) holds the background's bytes. Nothing active
+// (a clear TF): every pixel the background.
+TEST_F(GlTest, RaysMissingTheOccupiedBoxShowTheBackground) {
+  const sparse::Volume v = phantomVolume();  // material 10..66 of 76 voxels: air leaves around it
+  const sparse::LeafStats stats = sparse::computeLeafStats(v);
+  GlRaycaster gl(v, stats);
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  const std::array<float, 4> bg{0.2f, 0.4f, 0.8f, 0.6f};  // no channel at a rounding tie
+  for (render::RenderMode m : kModes)
+    for (double azimuth : {35.0, 215.0}) {  // both sides of the part: each face of the box in view once
+      render::RenderParams p = smallFrame(m, 21000);
+      p.background = bg;
+      p.camera.azimuthDeg = azimuth;
+      p.camera.elevationDeg = azimuth < 90 ? 25 : -25;
+      const Image on = gl.render(p);
+      EXPECT_GT(coverage(on), 0.05) << toString(m);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_EQ(on.rgba[c], std::lround(255.0 * (c < 3 ? bg[c] * bg[3] : bg[3]))) << toString(m) << " channel " << c;
+      p.skipping = false;
+      EXPECT_EQ(maxDifference(on, gl.render(p)), 0) << toString(m) << " azimuth " << azimuth;
+    }
+  io::TransferFunction1D clear = io::transferFunctionPreset("part");
+  for (auto& point : clear.points) point.rgba[3] = 0;
+  gl.setTransferFunction(clear);
+  render::RenderParams p = smallFrame(render::RenderMode::DvrShaded, 0);
+  p.background = bg;
+  const Image none = gl.render(p);
+  EXPECT_EQ(gl.atlas().stats().activeLeaves, 0);
+  p.skipping = false;
+  EXPECT_EQ(maxDifference(none, gl.render(p)), 0);
+  for (std::size_t i = 0; i < none.rgba.size(); i += 4) ASSERT_EQ(none.rgba[i + 3], std::lround(255.0 * bg[3])) << i / 4;
+}
+
 // The identity layout (gpu/brick_atlas.h): a scan whose bricks all fit is laid out brick by brick,
 // each in the slot of its own index, found without the page table, every brick uploaded at
 // once. Its image is the paged atlas's within 1 of 255 (a sample's atlas coordinate, and so its
