@@ -8,6 +8,7 @@
 
 #include "gpu/leaf_size.h"
 #include "sparse/block_table.h"
+#include "sparse/leaf_layout.h"
 #include "sparse/volume_grid.h"
 
 namespace ctvdb::gpu {
@@ -56,6 +57,33 @@ void addUpperLayer(const sparse::BlockTable<TreeT>& table, const std::int64_t b[
       for (std::int64_t x = lo[0]; x <= last[0]; ++x) range.add(voxel(x, y, past[2]));
 }
 
+// The same for a leaf whose upper layer lies inside the scan (8b + 8 < dims on every axis),
+// read from the neighbours' buffers: the +x, +y and +z faces (64 voxels each, at local 0 along
+// their axis), the three edges (8 each) and the corner. A neighbour without a leaf is one value.
+template <typename TreeT>
+void addUpperLayerInside(const sparse::BlockTable<TreeT>& table, const std::int64_t b[3],
+                         StoredRange<typename TreeT::ValueType>& range) {
+  using Entry = typename sparse::BlockTable<TreeT>::Entry;
+  // Voxels offset(i, j) of the entry for i, j in [0, n).
+  const auto add = [&](const Entry& e, int ni, int nj, auto offset) {
+    if (!e.leaf) {
+      range.add(e.value);
+      return;
+    }
+    const auto* v = e.leaf->buffer().data();
+    for (int i = 0; i < ni; ++i)
+      for (int j = 0; j < nj; ++j) range.add(v[offset(i, j)]);
+  };
+  const std::int64_t x = b[0], y = b[1], z = b[2];
+  add(table.at(x + 1, y, z), 8, 8, [](int i, int j) { return sparse::leafOffset(0, i, j); });
+  add(table.at(x, y + 1, z), 8, 8, [](int i, int j) { return sparse::leafOffset(i, 0, j); });
+  add(table.at(x, y, z + 1), 8, 8, [](int i, int j) { return sparse::leafOffset(i, j, 0); });
+  add(table.at(x + 1, y + 1, z), 1, 8, [](int, int j) { return sparse::leafOffset(0, 0, j); });
+  add(table.at(x + 1, y, z + 1), 1, 8, [](int, int j) { return sparse::leafOffset(0, j, 0); });
+  add(table.at(x, y + 1, z + 1), 1, 8, [](int, int j) { return sparse::leafOffset(j, 0, 0); });
+  add(table.at(x + 1, y + 1, z + 1), 1, 1, [](int, int) { return 0; });
+}
+
 template <typename GridT>
 void supportTyped(const GridT& grid, const sparse::VolumeInfo& info, BlockRanges& r) {
   using TreeT = typename GridT::TreeType;
@@ -69,7 +97,10 @@ void supportTyped(const GridT& grid, const sparse::VolumeInfo& info, BlockRanges
         for (std::int64_t bx = 0; bx < blocks[0]; ++bx) {
           const std::int64_t b[3] = {bx, row % blocks[1], row / blocks[1]};
           StoredRange<typename TreeT::ValueType> layer;
-          addUpperLayer(table, b, layer);
+          const bool inside = ((b[0] + 1) << kLeafLog2) < dims[0] && ((b[1] + 1) << kLeafLog2) < dims[1] &&
+                              ((b[2] + 1) << kLeafLog2) < dims[2];
+          if (inside) addUpperLayerInside(table, b, layer);
+          else addUpperLayer(table, b, layer);
           if (layer.empty()) continue;
           const std::size_t i = static_cast<std::size_t>(table.index(b[0], b[1], b[2]));
           r.lo[i] = std::min(r.lo[i], static_cast<float>(info.toValue(double(layer.lo))));

@@ -194,7 +194,7 @@ void supportRange(const Dense& d, const std::int64_t b[3], double* lo, double* h
 
 TEST(SampleSupport, RangesAreTheVoxelsItsSamplesRead) {
   std::mt19937 rng(2024);
-  for (const std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{21, 19, 13}, {16, 24, 8}, {9, 40, 33}}) {
+  for (const std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{21, 19, 13}, {16, 24, 8}, {9, 40, 33}, {41, 34, 27}}) {
     const Dense d = randomScan(rng, dims);
     io::MemorySource<std::uint16_t> source(d.info, d.v);
     const sparse::Volume volume = sparse::ingest(source);
