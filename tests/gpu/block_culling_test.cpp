@@ -51,6 +51,29 @@ double lutAlpha(const std::vector<float>& alpha, double t) {
   return (1 - f) * alpha[i0] + f * alpha[i1];
 }
 
+// A random scan (21 x 19 x 13) and TF: the scan, its volume and statistics, and the TF's opacities.
+struct RandomCase {
+  Dense d;
+  sparse::Volume volume;
+  sparse::LeafStats stats;
+  double vmin = 0, vmax = 0;
+  std::vector<float> alpha;
+  double norm(double v) const { return (v - vmin) / (vmax - vmin); }
+};
+
+RandomCase randomCase(std::mt19937& rng) {
+  RandomCase c;
+  c.d = randomScan(rng, {21, 19, 13});
+  io::MemorySource<std::uint16_t> source(c.d.info, c.d.v);
+  c.volume = sparse::ingest(source);
+  c.stats = sparse::computeLeafStats(c.volume);
+  c.vmin = c.volume.info().minValue;
+  c.vmax = c.volume.info().maxValue;
+  const io::TransferFunction1D tf = randomTf(rng);
+  for (const auto& e : tf.lookupTable(c.vmin, c.vmax)) c.alpha.push_back(e[3]);
+  return c;
+}
+
 }  // namespace
 
 TEST(OpacitySat1D, CountsEntriesTouchedByLinearLookup) {
@@ -71,41 +94,34 @@ TEST(BlockCulling, NoFalseNegativesOnRandomScansAndTfs) {
   std::mt19937 rng(12345);
   for (int trial = 0; trial < 6; ++trial) {
     SCOPED_TRACE(trial);
-    const Dense d = randomScan(rng, {21, 19, 13});
-    io::MemorySource<std::uint16_t> source(d.info, d.v);
-    const sparse::Volume volume = sparse::ingest(source);
-    const sparse::LeafStats stats = sparse::computeLeafStats(volume);
-    const double vmin = volume.info().minValue, vmax = volume.info().maxValue;
-    const io::TransferFunction1D tf = randomTf(rng);
-    std::vector<float> alpha;
-    for (const auto& e : tf.lookupTable(vmin, vmax)) alpha.push_back(e[3]);
-    const auto active = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), OpacitySat1D(alpha), vmin, vmax);
-    ASSERT_EQ(static_cast<std::int64_t>(active.size()), stats.size());
-    const auto norm = [&](double v) { return (v - vmin) / (vmax - vmin); };
+    const RandomCase c = randomCase(rng);
+    const auto active = gpu::activeBlocks(gpu::neighbourhoodRanges(c.stats), OpacitySat1D(c.alpha), c.vmin, c.vmax);
+    ASSERT_EQ(static_cast<std::int64_t>(active.size()), c.stats.size());
+    const auto norm = [&](double v) { return c.norm(v); };
     std::uniform_real_distribution<double> u(0.0, 1.0);
     int needed = 0, activeCount = 0;
-    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
-      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
-        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+    for (std::int64_t bz = 0; bz < c.stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < c.stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < c.stats.blocks[0]; ++bx) {
           const std::int64_t b[3] = {bx, by, bz};
           bool need = false;
           // Every voxel of the block and its 26 neighbours.
           for (std::int64_t z = 8 * bz - 8; z < 8 * bz + 16 && !need; ++z)
             for (std::int64_t y = 8 * by - 8; y < 8 * by + 16 && !need; ++y)
               for (std::int64_t x = 8 * bx - 8; x < 8 * bx + 16 && !need; ++x) {
-                if (x < 0 || y < 0 || z < 0 || x >= d.info.dims[0] || y >= d.info.dims[1] || z >= d.info.dims[2]) continue;
-                need = lutAlpha(alpha, norm(d.at(x, y, z))) > 0;
+                if (x < 0 || y < 0 || z < 0 || x >= c.d.info.dims[0] || y >= c.d.info.dims[1] || z >= c.d.info.dims[2]) continue;
+                need = lutAlpha(c.alpha, norm(c.d.at(x, y, z))) > 0;
               }
           // Trilinear samples anywhere in the block's cells (voxel centres +- half a voxel).
           for (int s = 0; s < 400 && !need; ++s) {
             double p[3];
             for (int a = 0; a < 3; ++a)
-              p[a] = std::clamp(8.0 * b[a] - 0.5 + 8.0 * u(rng), 0.0, static_cast<double>(d.info.dims[a] - 1));
+              p[a] = std::clamp(8.0 * b[a] - 0.5 + 8.0 * u(rng), 0.0, static_cast<double>(c.d.info.dims[a] - 1));
             double value = 0, gm = 0;
-            d.sample(p, &value, &gm);
-            need = lutAlpha(alpha, norm(value)) > 0;
+            c.d.sample(p, &value, &gm);
+            need = lutAlpha(c.alpha, norm(value)) > 0;
           }
-          const bool act = active[stats.index(bx, by, bz)] != 0;
+          const bool act = active[c.stats.index(bx, by, bz)] != 0;
           needed += need;
           activeCount += act;
           if (need) { EXPECT_TRUE(act) << "block " << bx << "," << by << "," << bz; }
@@ -241,26 +257,19 @@ TEST(SampleSupport, ActiveWhereItsSamplesCanBeVisible) {
   std::mt19937 rng(777);
   for (int trial = 0; trial < 6; ++trial) {
     SCOPED_TRACE(trial);
-    const Dense d = randomScan(rng, {21, 19, 13});
-    io::MemorySource<std::uint16_t> source(d.info, d.v);
-    const sparse::Volume volume = sparse::ingest(source);
-    const sparse::LeafStats stats = sparse::computeLeafStats(volume);
-    const double vmin = volume.info().minValue, vmax = volume.info().maxValue;
-    const io::TransferFunction1D tf = randomTf(rng);
-    std::vector<float> alpha;
-    for (const auto& e : tf.lookupTable(vmin, vmax)) alpha.push_back(e[3]);
-    const OpacitySat1D sat(alpha);
-    const auto active = gpu::activeBlocks(gpu::sampleSupportRanges(volume, stats), sat, vmin, vmax);
-    const auto wide = gpu::activeBlocks(gpu::neighbourhoodRanges(stats), sat, vmin, vmax);
-    const auto norm = [&](double v) { return (v - vmin) / (vmax - vmin); };
+    const RandomCase c = randomCase(rng);
+    const OpacitySat1D sat(c.alpha);
+    const auto active = gpu::activeBlocks(gpu::sampleSupportRanges(c.volume, c.stats), sat, c.vmin, c.vmax);
+    const auto wide = gpu::activeBlocks(gpu::neighbourhoodRanges(c.stats), sat, c.vmin, c.vmax);
+    const auto norm = [&](double v) { return c.norm(v); };
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
-      for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
-        for (std::int64_t bx = 0; bx < stats.blocks[0]; ++bx) {
+    for (std::int64_t bz = 0; bz < c.stats.blocks[2]; ++bz)
+      for (std::int64_t by = 0; by < c.stats.blocks[1]; ++by)
+        for (std::int64_t bx = 0; bx < c.stats.blocks[0]; ++bx) {
           const std::int64_t b[3] = {bx, by, bz};
-          const std::int64_t i = stats.index(bx, by, bz);
+          const std::int64_t i = c.stats.index(bx, by, bz);
           double lo, hi;
-          supportRange(d, b, &lo, &hi);
+          supportRange(c.d, b, &lo, &hi);
           EXPECT_EQ(active[i] != 0, sat.anyVisible(norm(lo), norm(hi))) << bx << "," << by << "," << bz;
           EXPECT_LE(active[i], wide[i]) << "the support is within the neighbourhood";
           if (active[i]) continue;
@@ -268,10 +277,10 @@ TEST(SampleSupport, ActiveWhereItsSamplesCanBeVisible) {
           for (int s = 0; s < 400; ++s) {
             double p[3];
             for (int a = 0; a < 3; ++a)
-              p[a] = std::min(8.0 * b[a] + 8.0 * u(rng) * 0.9999, static_cast<double>(d.info.dims[a] - 1));
+              p[a] = std::min(8.0 * b[a] + 8.0 * u(rng) * 0.9999, static_cast<double>(c.d.info.dims[a] - 1));
             double value = 0, gm = 0;
-            d.sample(p, &value, &gm);
-            ASSERT_EQ(lutAlpha(alpha, norm(value)), 0.0) << "a culled block's sample is visible: " << bx << "," << by << "," << bz;
+            c.d.sample(p, &value, &gm);
+            ASSERT_EQ(lutAlpha(c.alpha, norm(value)), 0.0) << "a culled block's sample is visible: " << bx << "," << by << "," << bz;
           }
         }
   }
