@@ -33,6 +33,23 @@ void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo
   }
 }
 
+std::vector<float> upperNeighbourMax(const sparse::LeafStats& stats, std::vector<float> values) {
+  const auto& n = stats.blocks;
+  const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
+  std::vector<float> next(values.size());
+  for (int a = 0; a < 3; ++a) {  // separable: the max with the next block along each axis in turn
+    for (std::int64_t bz = 0; bz < n[2]; ++bz)
+      for (std::int64_t by = 0; by < n[1]; ++by)
+        for (std::int64_t bx = 0; bx < n[0]; ++bx) {
+          const std::int64_t c[3] = {bx, by, bz};
+          const std::int64_t i = stats.index(bx, by, bz);
+          next[i] = c[a] + 1 < n[a] ? std::max(values[i], values[i + stride[a]]) : values[i];
+        }
+    values.swap(next);
+  }
+  return values;
+}
+
 BlockRanges neighbourhoodRanges(const sparse::LeafStats& stats) {
   BlockRanges r{stats.minValue, stats.maxValue};
   dilateOverNeighbours(stats, &r.lo, &r.hi);

@@ -32,6 +32,11 @@ class OpacitySat1D {
 // the scan's border), in place; separable along each axis.
 void dilateOverNeighbours(const sparse::LeafStats& stats, std::vector<float>* lo, std::vector<float>* hi);
 
+// Per block, the max of `values` (LeafStats order) over the block and its 7 upper neighbours (+x,
+// +y, +z and their combinations, clamped at the scan's border): every block whose voxels a
+// trilinear sample in the block blends.
+std::vector<float> upperNeighbourMax(const sparse::LeafStats& stats, std::vector<float> values);
+
 // Per block (LeafStats order), a range of values as read.
 struct BlockRanges {
   std::vector<float> lo, hi;

@@ -39,10 +39,16 @@ bool OpacitySat2D::anyVisible(int x0, int x1, int y0, int y1) const { return cou
 
 std::vector<std::uint8_t> activeBlocksGm(const sparse::LeafStats& stats, const OpacitySat2D& sat, double vmin,
                                          double vmax) {
-  std::vector<float> lo = stats.minValue, hi = stats.maxValue;
-  dilateOverNeighbours(stats, &lo, &hi);
   std::vector<float> gZero(stats.maxGradient.size(), 0.0f), gHi = stats.maxGradient;
   dilateOverNeighbours(stats, &gZero, &gHi);
+  return activeBlocksGm(stats, neighbourhoodRanges(stats), gHi, sat, vmin, vmax);
+}
+
+std::vector<std::uint8_t> activeBlocksGm(const sparse::LeafStats& stats, const BlockRanges& density,
+                                         const std::vector<float>& gHi, const OpacitySat2D& sat, double vmin,
+                                         double vmax) {
+  const auto& lo = density.lo;
+  const auto& hi = density.hi;
   std::vector<std::uint8_t> active(lo.size(), 0);
   const float inf = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < lo.size(); ++i) {

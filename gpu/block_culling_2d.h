@@ -4,16 +4,16 @@
 // As in 1D (gpu/block_culling.h) the table counts the LUT entries with alpha > 0 (uint32, so a
 // query is an exact integer difference of four lookups: f(max,max) - f(min,max) - f(max,min) +
 // f(min,min)). Bins are sparse/histogram.h's d_bin (over the scan's [vmin, vmax]) and g_bin (over
-// [0, LeafStats::gradientMax]). A block is active when an entry in its dilated bin rectangle is
-// visible: the density range and the max gradient of the block and its 26 neighbours (a trilinear
-// sample near a face blends the neighbour's voxels; the central-difference gradient of a trilinear
-// sample is the trilinear blend of the voxels' gradients, so its magnitude is at most their max),
-// widened by one bin on each side for the entries a linear LUT lookup blends in (this holds both
-// for texel centres at bin centres and for entry i at t = i / 255).
+// [0, LeafStats::gradientMax]). A block is active when an entry in its bin rectangle is visible:
+// the density range and the max gradient of the voxels its samples blend (the central-difference
+// gradient of a trilinear sample is the trilinear blend of the voxels' gradients, so its magnitude
+// is at most their max), widened by one bin on each side for the entries a linear LUT lookup
+// blends in (this holds both for texel centres at bin centres and for entry i at t = i / 255).
 #pragma once
 #include <cstdint>
 #include <vector>
 
+#include "gpu/block_culling.h"
 #include "sparse/leaf_stats.h"
 
 namespace ctvdb::gpu {
@@ -46,8 +46,15 @@ std::vector<float> lutAlpha(const Lut& lut) {
   return a;
 }
 
-// Per block (LeafStats order): 1 if active, for the density x gradient-magnitude mode.
-// vmin/vmax: the scan's value range; the gradient axis is [0, stats.gradientMax].
+// Per block (LeafStats order): 1 if active, for the density x gradient-magnitude mode, with each
+// block's density range and largest gradient magnitude given. vmin/vmax: the scan's value range;
+// the gradient axis is [0, stats.gradientMax]. The raycaster passes the samples' support
+// (gpu/sample_support.h) and the max gradient over the block and its upper neighbours
+// (upperNeighbourMax): a sample's gradient blends the voxel gradients of its trilinear corners.
+std::vector<std::uint8_t> activeBlocksGm(const sparse::LeafStats& stats, const BlockRanges& density,
+                                         const std::vector<float>& gradientHi, const OpacitySat2D& sat,
+                                         double vmin, double vmax);
+// The same over each block and its 26 neighbours (both ranges).
 std::vector<std::uint8_t> activeBlocksGm(const sparse::LeafStats& stats, const OpacitySat2D& sat, double vmin,
                                          double vmax);
 

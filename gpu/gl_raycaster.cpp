@@ -369,7 +369,9 @@ std::vector<std::uint8_t> GlRaycaster::visibleLeaves(const render::RenderParams&
       // A pre-integrated segment reaches back a step, into any neighbour of the sample's leaf.
       if (params.preintegrated) return activeBlocks(neighbourhoodRanges(stats_), OpacitySat1D(alpha), vmin, vmax);
       return activeBlocks(*supportRanges_, OpacitySat1D(alpha), vmin, vmax);
-    case C::DensityGradient: return activeBlocksGm(stats_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
+    case C::DensityGradient:
+      return activeBlocksGm(stats_, *supportRanges_, upperNeighbourMax(stats_, stats_.maxGradient),
+                            OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
     case C::LhPair:
       if (!lhRanges_) throw std::logic_error("lh mode without an LH volume (setLhVolume)");
       return activeBlocksLh(stats_, *lhRanges_, OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
@@ -410,7 +412,8 @@ void GlRaycaster::updateActiveLeaves(const render::RenderParams& params) {
   }
   const auto classification = render::modeInfo(params.mode).classification;
   if (culling_ && !supportRanges_ &&
-      (classification == render::Classification::IsoSurface || classification == render::Classification::Tf1d))
+      (classification == render::Classification::IsoSurface || classification == render::Classification::Tf1d ||
+       classification == render::Classification::DensityGradient))
     supportRanges_ = sampleSupportRanges(volume_, stats_);
   std::vector<std::uint8_t> active = visibleLeaves(params);
   const auto& n = atlas_->leaves();

@@ -146,7 +146,7 @@ class GlRaycaster {
   AuxTextureInfo aux_;                           // what lhTexture_ / sizeBinTexture_ hold
   std::optional<LhLeafRanges> lhRanges_;         // lh modes' per-leaf ranges, of the texture's level
   std::optional<SizeBinLeafRanges> binRanges_;   // fs modes'
-  std::optional<BlockRanges> supportRanges_;     // iso and 1D TF modes' per-leaf ranges (gpu/sample_support.h)
+  std::optional<BlockRanges> supportRanges_;     // iso, 1D TF and gm2d modes' per-leaf ranges (gpu/sample_support.h)
   int auxVersion_ = 0;
   bool culling_ = true;
   bool frustumCulling_ = true;

@@ -2,6 +2,7 @@
 // blocks of the density x gradient-magnitude mode (no false negatives over every voxel and random
 // trilinear samples of a block's neighbourhood, with a bilinear LUT lookup).
 #include "gpu/block_culling_2d.h"
+#include "gpu/sample_support.h"
 
 #include <gtest/gtest.h>
 
@@ -35,7 +36,10 @@ int checkNoFalseNegatives(const Dense& d, const io::TransferFunction2D& tf, std:
   const double vmin = volume.info().minValue, vmax = volume.info().maxValue, gmax = stats.gradientMax;
   EXPECT_GT(gmax, 0.0);
   const std::vector<float> alpha = gpu::lutAlpha(tf.lookupTable());
-  const auto active = gpu::activeBlocksGm(stats, OpacitySat2D(alpha), vmin, vmax);
+  // The raycaster's culling: the samples' support and the upper neighbours' gradients.
+  const auto active = gpu::activeBlocksGm(stats, gpu::sampleSupportRanges(volume, stats),
+                                          gpu::upperNeighbourMax(stats, stats.maxGradient), OpacitySat2D(alpha), vmin, vmax);
+  const auto wide = gpu::activeBlocksGm(stats, OpacitySat2D(alpha), vmin, vmax);
   EXPECT_EQ(static_cast<std::int64_t>(active.size()), stats.size());
   const auto visible = [&](double v, double g) { return lutAlpha(alpha, (v - vmin) / (vmax - vmin), g / gmax) > 0; };
   int activeCount = 0;
@@ -53,24 +57,25 @@ int checkNoFalseNegatives(const Dense& d, const io::TransferFunction2D& tf, std:
             }
         // The test's gradient is the library's.
         EXPECT_NEAR(blockG, stats.maxGradient[stats.index(bx, by, bz)], 1e-3 * (1 + blockG));
-        // Every voxel of the block and its 26 neighbours.
-        for (std::int64_t z = 8 * bz - 8; z < 8 * bz + 16 && !need; ++z)
-          for (std::int64_t y = 8 * by - 8; y < 8 * by + 16 && !need; ++y)
-            for (std::int64_t x = 8 * bx - 8; x < 8 * bx + 16 && !need; ++x) {
+        // Every voxel a sample of the block blends: 8b .. 8b + 8 per axis.
+        for (std::int64_t z = 8 * bz; z <= 8 * bz + 8 && !need; ++z)
+          for (std::int64_t y = 8 * by; y <= 8 * by + 8 && !need; ++y)
+            for (std::int64_t x = 8 * bx; x <= 8 * bx + 8 && !need; ++x) {
               if (x < 0 || y < 0 || z < 0 || x >= d.info.dims[0] || y >= d.info.dims[1] || z >= d.info.dims[2]) continue;
               const auto g = d.gradient(x, y, z);
               need = visible(d.at(x, y, z), std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
             }
-        // Trilinear samples anywhere in the block's cells (voxel centres +- half a voxel).
+        // Trilinear samples anywhere in the block's cells ([8b, 8b + 8) per axis, clamped to the scan).
         for (int s = 0; s < 300 && !need; ++s) {
           double p[3];
           for (int a = 0; a < 3; ++a)
-            p[a] = std::clamp(8.0 * b[a] - 0.5 + 8.0 * u(rng), 0.0, static_cast<double>(d.info.dims[a] - 1));
+            p[a] = std::min(8.0 * b[a] + 8.0 * u(rng) * 0.9999, static_cast<double>(d.info.dims[a] - 1));
           double v, g;
           d.sample(p, &v, &g);
           need = visible(v, g);
         }
         const bool act = active[stats.index(bx, by, bz)] != 0;
+        EXPECT_LE(act, wide[stats.index(bx, by, bz)] != 0) << "the support is within the neighbourhood";
         activeCount += act;
         if (need) { EXPECT_TRUE(act) << "block " << bx << "," << by << "," << bz; }
       }
