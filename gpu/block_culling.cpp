@@ -58,7 +58,6 @@ BlockRanges neighbourhoodRanges(const sparse::LeafStats& stats) {
 
 namespace {
 
-
 double normalized(double v, double vmin, double vmax) {
   const double range = vmax - vmin;
   if (!(range > 0)) return 0.0;  // a constant scan: everything is at t = 0 (as the raycasters do)

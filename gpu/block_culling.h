@@ -42,8 +42,8 @@ struct BlockRanges {
   std::vector<float> lo, hi;
 };
 
-// The range of each block and its 26 neighbours: what a pre-integrated segment, or a gradient,
-// of a sample in the block can read.
+// The range of each block and its 26 neighbours: what a pre-integrated segment of a sample in
+// the block can read (a step back, into any neighbour).
 BlockRanges neighbourhoodRanges(const sparse::LeafStats& stats);
 
 // Per block (LeafStats order): 1 if active. vmin/vmax: the scan's value range.
