@@ -1,7 +1,8 @@
 // ctvdb bench render SCAN: median milliseconds a frame of the GL raycaster for every mode, with
-// empty-space skipping on and off, timed in the process after warm-up frames (glFinish per
-// frame). Where /usr/bin/python3 has VTK, bench/vtk_render_bench.py times VTK's GPU and fixed-
-// point raycast mappers on the same scan, camera and transfer function, for the ratios.
+// empty-space skipping on and off (their frames alternating), timed in the process after warm-up
+// frames (glFinish per frame). Where /usr/bin/python3 has VTK, bench/vtk_render_bench.py times
+// VTK's GPU and fixed-point raycast mappers on the same scan, camera and transfer function, for
+// the ratios.
 #include <nlohmann/json.hpp>
 
 #define GL_GLEXT_PROTOTYPES
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -53,6 +55,33 @@ double medianFrameMs(gpu::GlRaycaster& gl, const render::RenderParams& p, const 
   }
   std::sort(ms.begin(), ms.end());
   return ms[ms.size() / 2];
+}
+
+// Variant i's frames (params[i], after prepare(i)) alternating with the others', warm-up frames of
+// each first, so that a drift in the machine's speed moves every variant alike: each median, ms.
+std::vector<double> alternatingMedianMs(gpu::GlRaycaster& gl, const std::vector<render::RenderParams>& params,
+                                        const FrameTiming& a, const std::function<void(std::size_t)>& prepare) {
+  for (int i = 0; i < a.warmup; ++i)
+    for (std::size_t v = 0; v < params.size(); ++v) {
+      prepare(v);
+      gl.draw(params[v]);
+    }
+  glFinish();
+  std::vector<std::vector<double>> ms(params.size());
+  for (int i = 0; i < a.frames; ++i)
+    for (std::size_t v = 0; v < params.size(); ++v) {
+      prepare(v);
+      const auto t0 = Clock::now();
+      gl.draw(params[v]);
+      glFinish();
+      ms[v].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+  std::vector<double> medians;
+  for (auto& m : ms) {
+    std::sort(m.begin(), m.end());
+    medians.push_back(m[m.size() / 2]);
+  }
+  return medians;
 }
 
 bool vtkAvailable() { return std::system("/usr/bin/python3 -c 'import vtk' >/dev/null 2>&1") == 0; }
@@ -150,10 +179,12 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 nlohmann::json timeMode(gpu::GlRaycaster& gl, render::RenderParams p, render::RenderMode mode, const FrameTiming& timing) {
   p.mode = mode;
   p.skipping = true;
-  const double on = medianFrameMs(gl, p, timing);
+  render::RenderParams noSkipping = p;
+  noSkipping.skipping = false;
+  // On and off frames alternate (the culling, and so the atlas, is the same for both).
+  const std::vector<double> ms = alternatingMedianMs(gl, {p, noSkipping}, timing, [](std::size_t) {});
+  const double on = ms[0], off = ms[1];
   const auto atlas = gl.atlas().stats();
-  p.skipping = false;
-  const double off = medianFrameMs(gl, p, timing);
   nlohmann::json r;
   r["ms_skipping"] = on;
   r["ms_no_skipping"] = off;
@@ -205,26 +236,12 @@ nlohmann::json compareShaders(gpu::GlRaycaster& gl, const render::RenderParams& 
   const gpu::Image imageA = gl.render(p);
   useShaders(other);
   const gpu::Image imageB = gl.render(p);
-  for (int i = 0; i < a.warmup; ++i)
-    for (const std::string& folder : {first, other}) {
-      useShaders(folder);
-      gl.draw(p);
-    }
-  glFinish();
-  std::vector<double> ms[2];
-  for (int i = 0; i < a.frames; ++i)
-    for (int which = 0; which < 2; ++which) {
-      useShaders(which == 0 ? first : other);
-      const auto t0 = Clock::now();
-      gl.draw(p);
-      glFinish();
-      ms[which].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    }
+  const std::vector<double> ms =
+      alternatingMedianMs(gl, {p, p}, a, [&](std::size_t which) { useShaders(which == 0 ? first : other); });
   useShaders(first);
-  for (auto& v : ms) std::sort(v.begin(), v.end());
   nlohmann::json r;
-  r["ms_a"] = ms[0][ms[0].size() / 2];
-  r["ms_b"] = ms[1][ms[1].size() / 2];
+  r["ms_a"] = ms[0];
+  r["ms_b"] = ms[1];
   r["b_over_a"] = r["ms_b"].get<double>() / r["ms_a"].get<double>();
   const double psnr = gpu::psnr(imageB, imageA);
   r["identical_images"] = !std::isfinite(psnr);
