@@ -273,7 +273,9 @@ std::string GlRaycaster::activeLeavesKey(const render::RenderParams& params,
         std::snprintf(buffer, sizeof(buffer), "iso:%.17g", params.isoValue);
         key = buffer;
         break;
-      case C::Tf1d: key = (params.preintegrated ? "tf-segments:" : "tf:") + std::to_string(tfVersion_); break;
+      case C::Tf1d: key = std::string(cullingSupport(params) == Support::Samples ? "tf:" :
+                                     cullingSupport(params) == Support::Segments ? "tf-segments:" : "tf-neighbours:") +
+                          std::to_string(tfVersion_); break;
       case C::DensityGradient: key = "tf2d:" + std::to_string(tf2dVersion_); break;
       case C::LhPair: key = "lh:" + std::to_string(tf2dVersion_) + ":" + std::to_string(auxVersion_); break;
       case C::FeatureSize:
@@ -355,6 +357,14 @@ RayBox GlRaycaster::occupiedBox(const render::RenderParams& params, const RayBox
   return occupied;
 }
 
+// What a 1D TF mode's culling tests a leaf over: its samples' support; with pre-integration, the
+// segment's, which reaches back a step (at most a voxel on every axis when stepVoxels <= 1: the
+// step is stepVoxels times the smallest spacing), else the 26 neighbours (a step of up to 8 voxels).
+GlRaycaster::Support GlRaycaster::cullingSupport(const render::RenderParams& params) {
+  if (!(params.preintegrated && render::supportsPreintegration(params.mode))) return Support::Samples;
+  return params.stepVoxels <= 1.0 ? Support::Segments : Support::Neighbours;
+}
+
 // Per leaf, 1 where the mode's transfer function (or iso value) can make a sample visible.
 std::vector<std::uint8_t> GlRaycaster::visibleLeaves(const render::RenderParams& params) const {
   using C = render::Classification;
@@ -366,9 +376,12 @@ std::vector<std::uint8_t> GlRaycaster::visibleLeaves(const render::RenderParams&
   switch (render::modeInfo(params.mode).classification) {
     case C::IsoSurface: return activeBlocksIso(*supportRanges_, params.isoValue);
     case C::Tf1d:
-      // A pre-integrated segment reaches back a step, into any neighbour of the sample's leaf.
-      if (params.preintegrated) return activeBlocks(neighbourhoodRanges(stats_), OpacitySat1D(alpha), vmin, vmax);
-      return activeBlocks(*supportRanges_, OpacitySat1D(alpha), vmin, vmax);
+      switch (cullingSupport(params)) {
+        case Support::Samples: return activeBlocks(*supportRanges_, OpacitySat1D(alpha), vmin, vmax);
+        case Support::Segments: return activeBlocks(*segmentRanges_, OpacitySat1D(alpha), vmin, vmax);
+        case Support::Neighbours: return activeBlocks(neighbourhoodRanges(stats_), OpacitySat1D(alpha), vmin, vmax);
+      }
+      break;
     case C::DensityGradient:
       return activeBlocksGm(stats_, *supportRanges_, upperNeighbourMax(stats_, stats_.maxGradient),
                             OpacitySat2D(lutAlpha(table2d_)), vmin, vmax);
@@ -415,6 +428,9 @@ void GlRaycaster::updateActiveLeaves(const render::RenderParams& params) {
       (classification == render::Classification::IsoSurface || classification == render::Classification::Tf1d ||
        classification == render::Classification::DensityGradient))
     supportRanges_ = sampleSupportRanges(volume_, stats_);
+  if (culling_ && !segmentRanges_ && classification == render::Classification::Tf1d &&
+      cullingSupport(params) == Support::Segments)
+    segmentRanges_ = segmentSupportRanges(volume_, stats_);
   std::vector<std::uint8_t> active = visibleLeaves(params);
   const auto& n = atlas_->leaves();
   const auto& lo = reached[0];

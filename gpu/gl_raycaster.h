@@ -126,6 +126,8 @@ class GlRaycaster {
                               const std::array<std::array<std::int64_t, 3>, 2>& reached) const;
   std::array<std::array<std::int64_t, 3>, 2> reachedLeaves(const render::RenderParams& params) const;
   std::vector<std::uint8_t> visibleLeaves(const render::RenderParams& params) const;
+  enum class Support { Samples, Segments, Neighbours };
+  static Support cullingSupport(const render::RenderParams& params);
   std::array<float, 3> isoColour(const render::RenderParams& params) const;
 
   sparse::Volume volume_;
@@ -147,6 +149,7 @@ class GlRaycaster {
   std::optional<LhLeafRanges> lhRanges_;         // lh modes' per-leaf ranges, of the texture's level
   std::optional<SizeBinLeafRanges> binRanges_;   // fs modes'
   std::optional<BlockRanges> supportRanges_;     // iso, 1D TF and gm2d modes' per-leaf ranges (gpu/sample_support.h)
+  std::optional<BlockRanges> segmentRanges_;     // pre-integrated 1D TF modes' at a step of a voxel at most
   int auxVersion_ = 0;
   bool culling_ = true;
   bool frustumCulling_ = true;

@@ -28,33 +28,34 @@ struct StoredRange {
   bool empty() const { return hi < lo; }
 };
 
-// Adds the voxels of leaf b's upper layer: x, y or z one past the leaf, the others in
-// [8b, 8b + 8], all within the scan. The +x face takes the edges and the corner.
+// Adds the voxels of the box [lo, hi] (inclusive, within the scan) block by block, but those of
+// block `own` (whose range the statistics hold): a leaf's from its buffer (z fastest: whole rows
+// along z as eight contiguous values), a leafless block's one value.
 template <typename TreeT>
-void addUpperLayer(const sparse::BlockTable<TreeT>& table, const std::int64_t b[3],
-                   StoredRange<typename TreeT::ValueType>& range) {
-  const auto& dims = table.dims();
-  std::int64_t lo[3], last[3], past[3];  // the leaf's first voxel, its last within the scan, one past the leaf
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = b[a] << kLeafLog2;
-    last[a] = std::min(lo[a] + kLeafMask, dims[a] - 1);
-    past[a] = lo[a] + kLeafVoxels;
-  }
-  const auto voxel = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-    const auto& e = table.at(x >> kLeafLog2, y >> kLeafLog2, z >> kLeafLog2);
-    return sparse::BlockTable<TreeT>::voxel(e, int(x & kLeafMask), int(y & kLeafMask), int(z & kLeafMask));
-  };
-  const std::int64_t yEnd = past[1] < dims[1] ? past[1] : last[1];
-  const std::int64_t zEnd = past[2] < dims[2] ? past[2] : last[2];
-  if (past[0] < dims[0])
-    for (std::int64_t z = lo[2]; z <= zEnd; ++z)
-      for (std::int64_t y = lo[1]; y <= yEnd; ++y) range.add(voxel(past[0], y, z));
-  if (past[1] < dims[1])
-    for (std::int64_t z = lo[2]; z <= zEnd; ++z)
-      for (std::int64_t x = lo[0]; x <= last[0]; ++x) range.add(voxel(x, past[1], z));
-  if (past[2] < dims[2])
-    for (std::int64_t y = lo[1]; y <= last[1]; ++y)
-      for (std::int64_t x = lo[0]; x <= last[0]; ++x) range.add(voxel(x, y, past[2]));
+void addBox(const sparse::BlockTable<TreeT>& table, const std::int64_t (&lo)[3], const std::int64_t (&hi)[3],
+            std::int64_t own, StoredRange<typename TreeT::ValueType>& range) {
+  for (std::int64_t bz = lo[2] >> kLeafLog2; bz <= hi[2] >> kLeafLog2; ++bz)
+    for (std::int64_t by = lo[1] >> kLeafLog2; by <= hi[1] >> kLeafLog2; ++by)
+      for (std::int64_t bx = lo[0] >> kLeafLog2; bx <= hi[0] >> kLeafLog2; ++bx) {
+        const std::int64_t i = table.index(bx, by, bz);
+        if (i == own) continue;
+        const auto& e = table.at(i);
+        if (!e.leaf) {
+          range.add(e.value);
+          continue;
+        }
+        const std::int64_t b[3] = {bx, by, bz};
+        int from[3], to[3];  // the box within the block, local coordinates
+        for (int a = 0; a < 3; ++a) {
+          const std::int64_t origin = b[a] << kLeafLog2;
+          from[a] = static_cast<int>(std::max(lo[a], origin) - origin);
+          to[a] = static_cast<int>(std::min(hi[a], origin + kLeafMask) - origin);
+        }
+        const auto* v = e.leaf->buffer().data();
+        for (int x = from[0]; x <= to[0]; ++x)
+          for (int y = from[1]; y <= to[1]; ++y)
+            for (int z = from[2]; z <= to[2]; ++z) range.add(v[sparse::leafOffset(x, y, z)]);
+      }
 }
 
 // The same for a leaf whose upper layer lies inside the scan (8b + 8 < dims on every axis),
@@ -84,39 +85,54 @@ void addUpperLayerInside(const sparse::BlockTable<TreeT>& table, const std::int6
   add(table.at(x + 1, y + 1, z + 1), 1, 1, [](int, int) { return 0; });
 }
 
+// Each leaf b's range over voxels 8b - below .. 8b + 7 + above per axis, clamped to the scan.
+// The samples' support (0, 1) of a leaf inside the scan reads its neighbours' faces directly.
 template <typename GridT>
-void supportTyped(const GridT& grid, const sparse::VolumeInfo& info, BlockRanges& r) {
+void supportTyped(const GridT& grid, const sparse::VolumeInfo& info, int below, int above, BlockRanges& r) {
   using TreeT = typename GridT::TreeType;
   const auto& dims = info.scan.dims;
   const std::int64_t blocks[3] = {leavesFor(dims[0]), leavesFor(dims[1]), leavesFor(dims[2])};
   for (std::int64_t bz0 = 0; bz0 < blocks[2]; bz0 += kBandLayers) {
     const std::int64_t bz1 = std::min(blocks[2], bz0 + kBandLayers);
-    const sparse::BlockTable<TreeT> table(grid.tree(), dims, bz0, bz1 + 1);  // with the layer above
+    const sparse::BlockTable<TreeT> table(grid.tree(), dims, bz0 - 1, bz1 + 1);  // with the layers beside
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(bz0 * blocks[1], bz1 * blocks[1]), [&](const auto& rows) {
       for (std::int64_t row = rows.begin(); row != rows.end(); ++row) {
         for (std::int64_t bx = 0; bx < blocks[0]; ++bx) {
           const std::int64_t b[3] = {bx, row % blocks[1], row / blocks[1]};
-          StoredRange<typename TreeT::ValueType> layer;
-          const bool inside = ((b[0] + 1) << kLeafLog2) < dims[0] && ((b[1] + 1) << kLeafLog2) < dims[1] &&
-                              ((b[2] + 1) << kLeafLog2) < dims[2];
-          if (inside) addUpperLayerInside(table, b, layer);
-          else addUpperLayer(table, b, layer);
-          if (layer.empty()) continue;
-          const std::size_t i = static_cast<std::size_t>(table.index(b[0], b[1], b[2]));
-          r.lo[i] = std::min(r.lo[i], static_cast<float>(info.toValue(double(layer.lo))));
-          r.hi[i] = std::max(r.hi[i], static_cast<float>(info.toValue(double(layer.hi))));
+          const std::int64_t i = table.index(b[0], b[1], b[2]);
+          StoredRange<typename TreeT::ValueType> beside;
+          std::int64_t lo[3], hi[3];
+          bool inside = below == 0 && above == 1;
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::max<std::int64_t>((b[a] << kLeafLog2) - below, 0);
+            hi[a] = std::min<std::int64_t>((b[a] << kLeafLog2) + kLeafMask + above, dims[a] - 1);
+            inside = inside && hi[a] == (b[a] << kLeafLog2) + kLeafVoxels;
+          }
+          if (inside) addUpperLayerInside(table, b, beside);
+          else addBox(table, lo, hi, i, beside);
+          if (beside.empty()) continue;
+          r.lo[i] = std::min(r.lo[i], static_cast<float>(info.toValue(double(beside.lo))));
+          r.hi[i] = std::max(r.hi[i], static_cast<float>(info.toValue(double(beside.hi))));
         }
       }
     });
   }
 }
 
+BlockRanges supportRanges(const sparse::Volume& volume, const sparse::LeafStats& stats, int below, int above) {
+  BlockRanges r{stats.minValue, stats.maxValue};
+  sparse::visitGrid(volume, [&](const auto& grid) { supportTyped(grid, volume.info(), below, above, r); });
+  return r;
+}
+
 }  // namespace
 
 BlockRanges sampleSupportRanges(const sparse::Volume& volume, const sparse::LeafStats& stats) {
-  BlockRanges r{stats.minValue, stats.maxValue};
-  sparse::visitGrid(volume, [&](const auto& grid) { supportTyped(grid, volume.info(), r); });
-  return r;
+  return supportRanges(volume, stats, 0, 1);
+}
+
+BlockRanges segmentSupportRanges(const sparse::Volume& volume, const sparse::LeafStats& stats) {
+  return supportRanges(volume, stats, 1, 2);
 }
 
 }  // namespace ctvdb::gpu

@@ -16,4 +16,9 @@ namespace ctvdb::gpu {
 // the leaf's own range comes from `stats`, the upper layer from the scan's tree.
 BlockRanges sampleSupportRanges(const sparse::Volume& volume, const sparse::LeafStats& stats);
 
+// The same for a pre-integrated segment of at most a voxel a step on every axis (stepVoxels <= 1):
+// it blends the values from the sample one step back to the sample, so its leaf's samples reach
+// voxels 8b - 1 .. 8b + 9.
+BlockRanges segmentSupportRanges(const sparse::Volume& volume, const sparse::LeafStats& stats);
+
 }  // namespace ctvdb::gpu

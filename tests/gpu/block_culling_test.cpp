@@ -194,13 +194,14 @@ TEST(BlockCulling, IsoBlocksReachTheIsoValueInTheirNeighbourhood) {
 namespace {
 
 // The brute-force range of the voxels a sample of block b reads: 8b .. 8b + 8 per axis, clamped
-// to the scan (a sample at p, clamped, is block floor(p) >> 3's and blends floor(p) and floor(p) + 1).
-void supportRange(const Dense& d, const std::int64_t b[3], double* lo, double* hi) {
+// to the scan (a sample at p, clamped, is block floor(p) >> 3's and blends floor(p) and floor(p) + 1);
+// with below = 1, above = 2 (8b - 1 .. 8b + 9) what a pre-integrated segment of a voxel reads.
+void supportRange(const Dense& d, const std::int64_t b[3], double* lo, double* hi, int below = 0, int above = 1) {
   *lo = 1e300;
   *hi = -1e300;
-  for (std::int64_t z = 8 * b[2]; z <= std::min(8 * b[2] + 8, d.info.dims[2] - 1); ++z)
-    for (std::int64_t y = 8 * b[1]; y <= std::min(8 * b[1] + 8, d.info.dims[1] - 1); ++y)
-      for (std::int64_t x = 8 * b[0]; x <= std::min(8 * b[0] + 8, d.info.dims[0] - 1); ++x) {
+  for (std::int64_t z = std::max<std::int64_t>(8 * b[2] - below, 0); z <= std::min(8 * b[2] + 7 + above, d.info.dims[2] - 1); ++z)
+    for (std::int64_t y = std::max<std::int64_t>(8 * b[1] - below, 0); y <= std::min(8 * b[1] + 7 + above, d.info.dims[1] - 1); ++y)
+      for (std::int64_t x = std::max<std::int64_t>(8 * b[0] - below, 0); x <= std::min(8 * b[0] + 7 + above, d.info.dims[0] - 1); ++x) {
         *lo = std::min(*lo, d.at(x, y, z));
         *hi = std::max(*hi, d.at(x, y, z));
       }
@@ -216,8 +217,10 @@ TEST(SampleSupport, RangesAreTheVoxelsItsSamplesRead) {
     const sparse::Volume volume = sparse::ingest(source);
     const sparse::LeafStats stats = sparse::computeLeafStats(volume);
     const gpu::BlockRanges r = gpu::sampleSupportRanges(volume, stats);
+    const gpu::BlockRanges segment = gpu::segmentSupportRanges(volume, stats);
     ASSERT_EQ(static_cast<std::int64_t>(r.lo.size()), stats.size());
     ASSERT_EQ(static_cast<std::int64_t>(r.hi.size()), stats.size());
+    ASSERT_EQ(static_cast<std::int64_t>(segment.lo.size()), stats.size());
     int wider = 0;
     for (std::int64_t bz = 0; bz < stats.blocks[2]; ++bz)
       for (std::int64_t by = 0; by < stats.blocks[1]; ++by)
@@ -229,6 +232,9 @@ TEST(SampleSupport, RangesAreTheVoxelsItsSamplesRead) {
           EXPECT_EQ(r.lo[i], lo) << bx << "," << by << "," << bz;
           EXPECT_EQ(r.hi[i], hi) << bx << "," << by << "," << bz;
           wider += r.lo[i] < stats.minValue[i] || r.hi[i] > stats.maxValue[i];
+          supportRange(d, b, &lo, &hi, 1, 2);
+          EXPECT_EQ(segment.lo[i], lo) << "segment " << bx << "," << by << "," << bz;
+          EXPECT_EQ(segment.hi[i], hi) << "segment " << bx << "," << by << "," << bz;
         }
     EXPECT_GT(wider, 0) << "no block's support reached past its own voxels";
   }
