@@ -7,8 +7,8 @@
 // samples in the block read: for a trilinear sample, the block's voxels and the first layer of
 // its upper neighbours (gpu/sample_support.h); for a pre-integrated segment, which reaches back
 // a step, a voxel more on every side at a step of a voxel at most, else the block and its 26
-// neighbours. Iso mode: a block is active when
-// the max of its range reaches the iso value (a ray starting inside material hits at once).
+// neighbours. Iso mode: a block is active when the max of its range reaches the iso value (a ray
+// starting inside material hits at once).
 #pragma once
 #include <array>
 #include <cstdint>

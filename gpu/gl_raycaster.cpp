@@ -273,9 +273,11 @@ std::string GlRaycaster::activeLeavesKey(const render::RenderParams& params,
         std::snprintf(buffer, sizeof(buffer), "iso:%.17g", params.isoValue);
         key = buffer;
         break;
-      case C::Tf1d: key = std::string(cullingSupport(params) == Support::Samples ? "tf:" :
-                                     cullingSupport(params) == Support::Segments ? "tf-segments:" : "tf-neighbours:") +
-                          std::to_string(tfVersion_); break;
+      case C::Tf1d: {
+        static const char* const kSupport[] = {"tf:", "tf-segments:", "tf-neighbours:"};  // by Support
+        key = kSupport[static_cast<int>(cullingSupport(params))] + std::to_string(tfVersion_);
+        break;
+      }
       case C::DensityGradient: key = "tf2d:" + std::to_string(tf2dVersion_); break;
       case C::LhPair: key = "lh:" + std::to_string(tf2dVersion_) + ":" + std::to_string(auxVersion_); break;
       case C::FeatureSize:

@@ -29,8 +29,8 @@ struct StoredRange {
 };
 
 // Adds the voxels of the box [lo, hi] (inclusive, within the scan) block by block, but those of
-// block `own` (whose range the statistics hold): a leaf's from its buffer (z fastest: whole rows
-// along z as eight contiguous values), a leafless block's one value.
+// block `own` (whose range the statistics hold): a leaf's from its buffer (z innermost, where its
+// values lie side by side), a leafless block's one value.
 template <typename TreeT>
 void addBox(const sparse::BlockTable<TreeT>& table, const std::int64_t (&lo)[3], const std::int64_t (&hi)[3],
             std::int64_t own, StoredRange<typename TreeT::ValueType>& range) {
