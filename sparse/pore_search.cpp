@@ -61,6 +61,7 @@ PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
     candidates = findPores(chunks, plan, out.features, options, progress, &lower);
     stage("candidates");
   }
+  stage("lower labelling let go of");
   out.candidates = static_cast<std::int64_t>(candidates.size());
   out.null = measureNull(chunks, plan, stats, settings, out.features, options, progress);
   stage("null");
@@ -76,6 +77,7 @@ PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
     out.pores.push_back(std::move(p));
     out.pores.back().id = static_cast<int>(out.pores.size());
   }
+  stage("the cut");
   options.minSignificance = out.minSignificance;
   out.settings = std::move(settings);
   return out;

@@ -41,12 +41,19 @@ void writeLabels(const io::ScanInfo& scan, const std::vector<sparse::Pore>& pore
 
 void runPores(const PoreArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  const bool timing = std::getenv("CTVDB_TIMING") != nullptr;
+  auto lap = [timing, last = t0](const char* name) mutable {  // CTVDB_TIMING: the job's stages' wall times
+    const auto now = std::chrono::steady_clock::now();
+    if (timing) std::fprintf(stderr, "  %s: %.2f s\n", name, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   sparse::OpenedScan scan = sparse::openScanWithin(a.scan);
   const sparse::Volume& volume = scan.chunks->header();
   const std::vector<sparse::RegionOfInterest> regions =
       a.regions.empty() ? std::vector<sparse::RegionOfInterest>{} : sparse::readRegions(a.regions, volume.scan());
   io::ProgressBar progress(io::progressEnabled());
   sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(a.scan), &progress);
+  lap("open and analyse (ingest, statistics, histograms)");
   if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
@@ -61,10 +68,12 @@ void runPores(const PoreArgs& a) {
                s.features.thresholds[0], 100.0 * s.pores.detectionIsoFraction, 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
                static_cast<long long>(s.features.maxSize), a.connectivity);
   sparse::PoreSearch search = sparse::searchPores(*scan.chunks, scan.plan, analysis.stats, s, &progress);
+  lap("search");
   scan.chunks->releaseVoxels();  // the exports need the pores and labels, not the scan's tree
   analysis.stats = {};           // nor its blocks' statistics (12 MB a GB of scan)
   std::fprintf(stderr, "%s\n", search.describe().c_str());
-  if (std::getenv("CTVDB_TIMING"))
+  lap("the scan's tree let go of");
+  if (timing)
     for (const auto& [name, seconds] : search.stageSeconds) std::fprintf(stderr, "  %s: %.2f s\n", name.c_str(), seconds);
   const sparse::FeatureSize& fs = search.features;
   const std::vector<sparse::Pore>& pores = search.pores;
@@ -81,7 +90,9 @@ void runPores(const PoreArgs& a) {
     io::writePng(a.histogram + "_fs.png", sparse::histogramImage2D(fs.histogram(), {true, 0}));
   }
   // Last, as the last use of the pores' voxel lists: they are let go of beside the grids.
+  lap("summary, CSV, JSON");
   if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, std::move(search.pores), search.settings, a.vdb, &progress);
+  lap("vdb");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const char* units = volume.scan().units.c_str();
   std::fprintf(stderr, "%zu pores, total pore volume %.6g %s^3, porosity %.4g %% of the part (%.6g %s^3), %.2f s\n",
