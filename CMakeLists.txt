@@ -80,7 +80,7 @@ target_link_libraries(ctvdb_io PUBLIC nlohmann_json::nlohmann_json
 # sparse/: OpenVDB trees and the parallel algorithms on them.
 file(GLOB CTVDB_SPARSE_SOURCES CONFIGURE_DEPENDS sparse/*.cpp)
 add_library(ctvdb_sparse STATIC ${CTVDB_SPARSE_SOURCES})
-target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH Eigen3::Eigen)
+target_link_libraries(ctvdb_sparse PUBLIC ctvdb_io TBB::tbb PRIVATE OpenVDB::openvdb PkgConfig::XXHASH Eigen3::Eigen nanoflann::nanoflann)
 # Nothing in sparse/ reads errno after a math function; without it std::sqrt is one instruction,
 # so the voxel loops (gradients, histograms, statistics) vectorize. The results are the same.
 target_compile_options(ctvdb_sparse PRIVATE -fno-math-errno)

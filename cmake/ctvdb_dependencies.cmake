@@ -24,6 +24,7 @@ find_package(TIFF REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(nanoflann 1.4 CONFIG REQUIRED)  # k-d trees (sparse/outside_distance.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # FFTW's own CMake config in Debian 12 is broken (a missing FFTW3LibraryDepends.cmake): pkg-config.

@@ -7,98 +7,10 @@
 #include <limits>
 
 #include "sparse/candidate_set.h"
-#include "sparse/chessboard_distance.h"
+#include "sparse/outside_distance.h"
 
 namespace ctvdb::sparse {
 namespace {
-
-// Which blocks hold outside air: 0 none, 1 all of it (uniform), 2 some voxels.
-std::vector<std::uint8_t> outsideBlocks(const FeatureSize& fs, const std::vector<std::uint8_t>& outsideRegion) {
-  const auto& nb = fs.blocks();
-  const auto& dims = fs.dims();
-  const std::int64_t n = nb[0] * nb[1] * nb[2];
-  std::vector<std::uint8_t> kind(static_cast<std::size_t>(n), 0);
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 256), [&](const auto& r) {
-    for (std::int64_t b = r.begin(); b != r.end(); ++b) {
-      if (fs.blockIsUniform(b)) {
-        kind[b] = outsideRegion[fs.regionOfBlock(b)] ? 1 : 0;
-        continue;
-      }
-      const std::int64_t bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
-      for (std::int64_t x = bx * 8; x < std::min(dims[0], bx * 8 + 8) && !kind[b]; ++x)
-        for (std::int64_t y = by * 8; y < std::min(dims[1], by * 8 + 8) && !kind[b]; ++y)
-          for (std::int64_t z = bz * 8; z < std::min(dims[2], bz * 8 + 8); ++z)
-            if (outsideRegion[fs.regionOf(x, y, z)]) {
-              kind[b] = 2;
-              break;
-            }
-    }
-  });
-  return kind;
-}
-
-// Calls fn(bx, by, bz) for the blocks at Chebyshev distance exactly R from block c (the shell of
-// the cube of side 2R + 1), each once, in z, y, x order: the shell's 6R^2 + 2 blocks, not the cube's.
-template <typename Fn>
-void forEachBlockOnRing(const std::int64_t (&c)[3], std::int64_t R, Fn fn) {
-  for (std::int64_t bz = c[2] - R; bz <= c[2] + R; ++bz) {
-    const bool zFace = std::abs(bz - c[2]) == R;
-    for (std::int64_t by = c[1] - R; by <= c[1] + R; ++by) {
-      if (zFace || std::abs(by - c[1]) == R) {
-        for (std::int64_t bx = c[0] - R; bx <= c[0] + R; ++bx) fn(bx, by, bz);
-      } else {
-        fn(c[0] - R, by, bz);
-        if (R > 0) fn(c[0] + R, by, bz);
-      }
-    }
-  }
-}
-
-// Distance in world units from c (index space) to the nearest outside voxel, searching rings
-// of blocks outward until no nearer voxel can remain. The search starts at the ring `rings` gives
-// c's block (its chessboard distance to the nearest block of outside air, kind != 0): the rings
-// inside it hold none.
-double distanceToOutside(const FeatureSize& fs, const std::vector<std::uint8_t>& outsideRegion,
-                         const std::vector<std::uint8_t>& kind, const std::vector<std::uint8_t>& rings,
-                         const std::array<double, 3>& c, const std::array<double, 3>& spacing) {
-  const auto& nb = fs.blocks();
-  const auto& dims = fs.dims();
-  const double minSpacing = std::min({spacing[0], spacing[1], spacing[2]});
-  std::int64_t cb[3];
-  for (int a = 0; a < 3; ++a) cb[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c[a])) >> 3, 0, nb[a] - 1);
-  double best = std::numeric_limits<double>::infinity();
-  auto dist2 = [&](double x, double y, double z) {
-    const double dx = (x - c[0]) * spacing[0], dy = (y - c[1]) * spacing[1], dz = (z - c[2]) * spacing[2];
-    return dx * dx + dy * dy + dz * dz;
-  };
-  const std::int64_t maxR = std::max({nb[0], nb[1], nb[2]});
-  double best2 = best;
-  for (std::int64_t R = rings[static_cast<std::size_t>((cb[2] * nb[1] + cb[1]) * nb[0] + cb[0])]; R <= maxR; ++R) {
-    forEachBlockOnRing(cb, R, [&](std::int64_t bx, std::int64_t by, std::int64_t bz) {
-      if (bx < 0 || by < 0 || bz < 0 || bx >= nb[0] || by >= nb[1] || bz >= nb[2]) return;
-      const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
-      if (!kind[b]) return;
-      const std::int64_t lo[3] = {bx * 8, by * 8, bz * 8};
-      const std::int64_t hi[3] = {std::min(dims[0], lo[0] + 8) - 1, std::min(dims[1], lo[1] + 8) - 1,
-                                  std::min(dims[2], lo[2] + 8) - 1};
-      // The nearest point of the box of the block's voxel centres: no voxel of it is nearer.
-      const double p[3] = {std::clamp(c[0], double(lo[0]), double(hi[0])), std::clamp(c[1], double(lo[1]), double(hi[1])),
-                           std::clamp(c[2], double(lo[2]), double(hi[2]))};
-      if (kind[b] == 1) {  // all outside air: the voxel centre nearest to that point
-        best2 = std::min(best2, dist2(std::round(p[0]), std::round(p[1]), std::round(p[2])));
-        return;
-      }
-      if (dist2(p[0], p[1], p[2]) >= best2) return;  // no voxel of this block can be nearer
-      for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-            if (outsideRegion[fs.regionOf(x, y, z)]) best2 = std::min(best2, dist2(double(x), double(y), double(z)));
-    });
-    best = std::sqrt(best2);
-    if (best <= static_cast<double>(R) * 8.0 * minSpacing) break;
-  }
-  return best;
-}
 
 // The air-like regions of `labels` that do not reach the scan's edge and are tagged.
 CandidateSet poreCandidates(const FeatureSize& labels, CandidateKind kind, const FeatureSize* pores) {
@@ -275,12 +187,10 @@ std::vector<Pore> findPores(ScanChunks& chunks, const ChunkPlan& plan, const Fea
     kept.push_back(&m);
   }
   const std::vector<std::uint8_t> outside = outsideRegions(fs);
-  const auto kind = outsideBlocks(fs, outside);
-  const auto rings = chessboardDistance(kind, fs.blocks());
   const auto& sp = header.scan().spacing;
+  const OutsideDistance toOutside(fs, outside, sp);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pores.size(), 16), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i)
-      pores[i].distanceToSurface = distanceToOutside(fs, outside, kind, rings, pores[i].centroidIndex, sp);
+    for (std::size_t i = r.begin(); i != r.end(); ++i) pores[i].distanceToSurface = toOutside(pores[i].centroidIndex);
   });
   finishPores(pores, kept, options.airLevel, sp);
   if (progress) progress->end();
