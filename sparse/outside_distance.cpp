@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sparse/leaf_layout.h"
+
 namespace ctvdb::sparse {
 namespace {
 
@@ -80,6 +82,9 @@ struct OutsideDistance::Impl {
   std::array<double, 3> spacing;
   std::vector<std::uint8_t> kind;
   std::vector<std::int64_t> surface;
+  // Per surface block with some outside voxels: which (bit leafOffset(x, y, z) of the voxel at
+  // (x, y, z) from the block's origin); all zero for the others.
+  std::vector<std::array<std::uint64_t, 8>> outsideVoxels;
   Centres centres;
   double halfDiagonal = 0;  // world units, a little over the largest block's, so no rounding prunes a nearer block
   std::unique_ptr<CentreTree> tree;
@@ -87,10 +92,21 @@ struct OutsideDistance::Impl {
   Impl(const FeatureSize& f, const std::vector<std::uint8_t>& outside, const std::array<double, 3>& sp)
       : fs(f), outsideRegion(outside), spacing(sp), kind(outsideBlocks(f, outside)), surface(surfaceBlockList(kind, f.blocks())) {
     centres.points.resize(surface.size());
+    outsideVoxels.resize(surface.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surface.size(), 1024), [&](const auto& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const auto box = voxelBox(surface[i]);
-        for (int a = 0; a < 3; ++a) centres.points[i][a] = 0.5 * double(box[0][a] + box[1][a]) * spacing[a];
+        const auto [lo, hi] = voxelBox(surface[i]);
+        for (int a = 0; a < 3; ++a) centres.points[i][a] = 0.5 * double(lo[a] + hi[a]) * spacing[a];
+        if (kind[surface[i]] != kSomeOutside) continue;
+        auto& bits = outsideVoxels[i];
+        bits.fill(0);
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+          for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+            for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+              if (outsideRegion[fs.regionOf(x, y, z)]) {
+                const int k = leafOffset(int(x - lo[0]), int(y - lo[1]), int(z - lo[2]));
+                bits[k >> 6] |= std::uint64_t(1) << (k & 63);
+              }
       }
     });
     halfDiagonal = 3.5 * std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]) * (1.0 + 1e-9);
@@ -115,8 +131,10 @@ struct OutsideDistance::Impl {
     return dx * dx + dy * dy + dz * dz;
   }
 
-  // Lowers best2 to the squared distance from c to block b's nearest outside voxel, if nearer.
-  void measureBlock(std::int64_t b, const std::array<double, 3>& c, double& best2) const {
+  // Lowers best2 to the squared distance from c to the nearest outside voxel of block b, if nearer;
+  // i: b's place among the surface blocks (read where b holds some outside voxels: every such
+  // block is one).
+  void measureBlock(std::int64_t b, std::size_t i, const std::array<double, 3>& c, double& best2) const {
     const auto [lo, hi] = voxelBox(b);
     // The nearest point of the box of the block's voxel centres: no voxel of it is nearer.
     const double p[3] = {std::clamp(c[0], double(lo[0]), double(hi[0])), std::clamp(c[1], double(lo[1]), double(hi[1])),
@@ -126,10 +144,11 @@ struct OutsideDistance::Impl {
       return;
     }
     if (dist2(c, p[0], p[1], p[2]) >= best2) return;
-    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-          if (outsideRegion[fs.regionOf(x, y, z)]) best2 = std::min(best2, dist2(c, double(x), double(y), double(z)));
+    for (int w = 0; w < 8; ++w)  // the outside voxels, found once at construction
+      for (std::uint64_t bits = outsideVoxels[i][w]; bits; bits &= bits - 1) {
+        const int k = w * 64 + __builtin_ctzll(bits);
+        best2 = std::min(best2, dist2(c, double(lo[0] + (k >> 6)), double(lo[1] + ((k >> 3) & 7)), double(lo[2] + (k & 7))));
+      }
   }
 
   // The blocks next to c's own (and it): where a nearest voxel off the surface blocks can lie.
@@ -141,7 +160,10 @@ struct OutsideDistance::Impl {
       for (std::int64_t by = std::max<std::int64_t>(0, cb[1] - 1); by <= std::min(nb[1] - 1, cb[1] + 1); ++by)
         for (std::int64_t bx = std::max<std::int64_t>(0, cb[0] - 1); bx <= std::min(nb[0] - 1, cb[0] + 1); ++bx) {
           const std::int64_t b = (bz * nb[1] + by) * nb[0] + bx;
-          if (kind[b] != kNoOutside) measureBlock(b, c, best2);
+          if (kind[b] == kNoOutside) continue;
+          // The surface blocks are in block order.
+          const std::size_t i = kind[b] == kSomeOutside ? std::size_t(std::lower_bound(surface.begin(), surface.end(), b) - surface.begin()) : 0;
+          measureBlock(b, i, c, best2);
         }
   }
 
@@ -157,7 +179,7 @@ struct OutsideDistance::Impl {
       return r * r;
     }
     bool addPoint(double, std::uint32_t i) {
-      impl_.measureBlock(impl_.surface[i], c_, best2_);
+      impl_.measureBlock(impl_.surface[i], i, c_, best2_);
       return true;
     }
 
