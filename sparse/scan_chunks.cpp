@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <thread>
+#include <utility>
 
 #include "io/input_error.h"
 #include "sparse/freed_memory.h"
@@ -25,18 +27,25 @@ std::int64_t storedBytes(StorageType s) { return s == StorageType::UInt8 ? 1 : s
 class MemoryChunks : public ScanChunks {
  public:
   explicit MemoryChunks(Volume volume) : volume_(std::move(volume)) {}
+  ~MemoryChunks() override {
+    if (release_.joinable()) release_.join();
+  }
   const Volume& header() const override { return volume_; }
   Volume window(std::int64_t, std::int64_t) override { return volume_; }
   bool inMemory() const override { return true; }
+  // The tree is freed on a thread of its own, beside the exports that follow (its leaves one by
+  // one: 2.7 s for the 8 GB scan's 8.4 M leaves, bench/RESULTS.md).
   void releaseVoxels() override {
     auto header = std::make_shared<Volume::Impl>();
     header->grid = volume_.impl().grid->copyGridWithNewTree();
     header->info = volume_.info();
-    volume_ = Volume(header);
+    if (release_.joinable()) release_.join();
+    release_ = std::thread([old = std::exchange(volume_, Volume(header))]() mutable { old = Volume(); });
   }
 
  private:
   Volume volume_;
+  std::thread release_;
 };
 
 // The window's copy of the master tree's nodes in block layers [lz0, lz1) (slices, leaf-aligned):
