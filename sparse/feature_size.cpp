@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sparse/block_components.h"
 #include "sparse/block_labels.h"
 #include "sparse/block_table.h"
 #include "sparse/density_bins.h"
@@ -40,8 +41,6 @@ std::int64_t FeatureSize::labelBytes() const {
 }
 
 namespace {
-
-constexpr std::uint16_t kOutside = 0xFFFF;
 
 // Material class of a stored value.
 template <typename ValueT>
@@ -170,7 +169,7 @@ bool voxelsNeeded(const LeafStats& stats, const ClassOf<ValueT>& classOf, std::i
 // the blocks the window holds (null: all).
 template <typename TreeT>
 void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t bz1, const LeafStats& stats,
-                  const ClassOf<typename TreeT::ValueType>& classOf, const std::vector<std::array<int, 3>>& offsets,
+                  const ClassOf<typename TreeT::ValueType>& classOf, bool connectivity26,
                   std::vector<BlockRegions>& blocks, const BlockSelection* only, io::Interrupter* progress) {
   using ValueT = typename TreeT::ValueType;
   const auto& dims = table.dims();
@@ -178,7 +177,6 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
   const std::int64_t perLayer = nb[0] * nb[1];
   cancellableFor<std::int64_t>(bz0 * perLayer, bz1 * perLayer, 64, progress, [&](const auto& r) {
     std::uint8_t cls[512];
-    std::uint16_t parent[512];
     LocalRegion regions[512];
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
       const auto bc = table.coords(b);
@@ -199,42 +197,17 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
       const ValueT* data = e.leaf->buffer().data();
       for (int o = 0; o < 512; ++o) {
         const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
-        const bool in = x < w[0] && y < w[1] && z < w[2];
-        cls[o] = in ? classOf(data[o]) : 0xFF;
-        parent[o] = in ? static_cast<std::uint16_t>(o) : kOutside;
+        cls[o] = x < w[0] && y < w[1] && z < w[2] ? classOf(data[o]) : kNoClass;
       }
-      auto find = [&](std::uint16_t v) {
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];
-        return v;
-      };
+      std::uint16_t label[512], first[512];
+      const int count = labelBlockComponents(cls, connectivity26, label, first);
+      for (int k = 0; k < count; ++k) regions[k] = LocalRegion{0, cls[first[k]], 0};
       for (int o = 0; o < 512; ++o) {
-        if (parent[o] == kOutside) continue;
-        const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
-        for (const auto& d : offsets) {  // backward neighbours: -d
-          const int qx = x - d[0], qy = y - d[1], qz = z - d[2];
-          if (qx < 0 || qy < 0 || qz < 0 || qx >= w[0] || qy >= w[1] || qz >= w[2]) continue;
-          const int q = (qx << 6) | (qy << 3) | qz;
-          if (cls[q] != cls[o]) continue;
-          std::uint16_t a = find(static_cast<std::uint16_t>(o)), c = find(static_cast<std::uint16_t>(q));
-          if (a != c) parent[std::max(a, c)] = std::min(a, c);
-        }
-      }
-      std::uint16_t label[512];
-      std::uint16_t labelOfRoot[512];
-      std::fill(labelOfRoot, labelOfRoot + 512, kOutside);
-      std::uint16_t count = 0;
-      for (int o = 0; o < 512; ++o) {
-        if (parent[o] == kOutside) {
+        if (cls[o] == kNoClass) {
           label[o] = 0;
           continue;
         }
-        const std::uint16_t root = find(static_cast<std::uint16_t>(o));
-        if (labelOfRoot[root] == kOutside) {
-          labelOfRoot[root] = count;
-          regions[count++] = LocalRegion{0, cls[o], 0};
-        }
-        const std::uint16_t l = labelOfRoot[root];
-        label[o] = l;
+        const std::uint16_t l = label[o];
         regions[l].size++;
         const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
         const std::int64_t gx = bc[0] * 8 + x, gy = bc[1] * 8 + y, gz = bc[2] * 8 + z;
@@ -298,7 +271,6 @@ std::vector<BlockRegions> regionsInBlocks(ScanChunks& chunks, const ChunkPlan& p
                                           std::int64_t nBlocks, io::Interrupter* progress) {
   using TreeT = typename GridT::TreeType;
   const auto& dims = chunks.header().scan().dims;
-  const auto offsets = neighbourOffsets(connectivity26, true);
   std::vector<BlockRegions> blocks(static_cast<std::size_t>(nBlocks));
   const auto& nb = stats.blocks;
   // Out of core, a window builds only the blocks whose voxels phase A reads: those of two
@@ -315,7 +287,7 @@ std::vector<BlockRegions> regionsInBlocks(ScanChunks& chunks, const ChunkPlan& p
                                // A table of the chunk's layers only (16 bytes a block of them, not of the scan).
                                const BlockTable<TreeT> table(static_cast<const GridT&>(*window.impl().grid).tree(), dims,
                                                              chunk[0], chunk[1]);
-                               blockRegions(table, chunk[0], chunk[1], stats, classOf, offsets, blocks, only, sub);
+                               blockRegions(table, chunk[0], chunk[1], stats, classOf, connectivity26, blocks, only, sub);
                              });
   return blocks;
 }
