@@ -207,13 +207,16 @@ void blockRegions(const BlockTable<TreeT>& table, std::int64_t bz0, std::int64_t
           label[o] = 0;
           continue;
         }
-        const std::uint16_t l = label[o];
-        regions[l].size++;
-        const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
-        const std::int64_t gx = bc[0] * 8 + x, gy = bc[1] * 8 + y, gz = bc[2] * 8 + z;
-        if (gx == 0 || gy == 0 || gz == 0 || gx == dims[0] - 1 || gy == dims[1] - 1 || gz == dims[2] - 1)
-          regions[l].border = 1;
+        regions[label[o]].size++;
       }
+      if (atBorder)
+        for (int o = 0; o < 512; ++o) {
+          if (cls[o] == kNoClass) continue;
+          const int x = o >> 6, y = (o >> 3) & 7, z = o & 7;
+          const std::int64_t gx = bc[0] * 8 + x, gy = bc[1] * 8 + y, gz = bc[2] * 8 + z;
+          if (gx == 0 || gy == 0 || gz == 0 || gx == dims[0] - 1 || gy == dims[1] - 1 || gz == dims[2] - 1)
+            regions[label[o]].border = 1;
+        }
       out.count = count;
       out.local = BlockLabels(label, count);
       out.setFirst(regions[0]);
@@ -345,6 +348,25 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
         int lo[3], hi[3];
         faceTowards(D, e, lo, hi);
         std::uint32_t lastA = ~0u, lastB = ~0u;
+        auto join = [&](int o, int qo) {  // voxel o of b and voxel qo of block n, neighbours
+          if (classAt(b, o) != classAt(nbIndex, qo)) return;
+          const std::uint32_t na = nodeOf(b, o), nq = nodeOf(nbIndex, qo);
+          if (na == lastA && nq == lastB) return;
+          lastA = na;
+          lastB = nq;
+          uf.unite(na, nq);
+        };
+        if (!connectivity26) {  // D is a face: each voxel of b's face meets one of n's, across it
+          const int axis = D[0] != 0 ? 0 : (D[1] != 0 ? 1 : 2);
+          for (int x = lo[0]; x <= hi[0]; ++x)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+              for (int z = lo[2]; z <= hi[2]; ++z) {
+                int q[3] = {x, y, z};
+                q[axis] = 0;
+                join(leafOffset(x, y, z), leafOffset(q[0], q[1], q[2]));
+              }
+          continue;
+        }
         for (int x = lo[0]; x <= hi[0]; ++x)
           for (int y = lo[1]; y <= hi[1]; ++y)
             for (int z = lo[2]; z <= hi[2]; ++z) {
@@ -361,13 +383,7 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
                 if (!same) continue;
                 const std::int64_t g[3] = {n[0] * kLeafDim + local[0], n[1] * kLeafDim + local[1], n[2] * kLeafDim + local[2]};
                 if (g[0] >= dims[0] || g[1] >= dims[1] || g[2] >= dims[2]) continue;
-                const int qo = leafOffset(local[0], local[1], local[2]);
-                if (classAt(b, o) != classAt(nbIndex, qo)) continue;
-                const std::uint32_t na = nodeOf(b, o), nq = nodeOf(nbIndex, qo);
-                if (na == lastA && nq == lastB) continue;
-                lastA = na;
-                lastB = nq;
-                uf.unite(na, nq);
+                join(o, leafOffset(local[0], local[1], local[2]));
               }
             }
       }
