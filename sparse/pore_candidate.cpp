@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 
+#include "sparse/box_chebyshev.h"
 #include "sparse/local_background.h"
 #include "sparse/running_mean.h"
 
@@ -34,46 +35,13 @@ void forEachWindowVoxel(const CandidateWindow& w, F&& f) {
       for (std::int64_t x = w.origin[0]; x < w.origin[0] + w.size[0]; ++x) f(i++, x, y, z);
 }
 
-// Chebyshev distances (26-neighbour steps) from `from`, up to maxDistance; kFar beyond. Stepped
-// on a copy of the window padded by one voxel whose border is never entered (it is not kFar):
-// the loop has no bounds tests and no divisions.
+// Chebyshev distances (26-neighbour steps) within the window from `from`, up to maxDistance;
+// kFar beyond (sparse/box_chebyshev.h).
 std::vector<std::uint8_t> chebyshevDistance(const CandidateWindow& w, const std::vector<Voxel>& from, int maxDistance) {
-  const std::int64_t sx = w.size[0], sy = w.size[1], sz = w.size[2];
-  const std::int64_t px = sx + 2, py = sy + 2, pz = sz + 2;
-  constexpr std::uint8_t kBorder = 0xFE;
-  std::vector<std::uint8_t> padded(static_cast<std::size_t>(px * py * pz), kBorder);
-  auto paddedIndex = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return ((z + 1) * py + (y + 1)) * px + (x + 1); };
-  for (std::int64_t z = 0; z < sz; ++z)
-    for (std::int64_t y = 0; y < sy; ++y) std::fill_n(padded.begin() + paddedIndex(0, y, z), sx, kFar);
-  std::int64_t offsets[26];
-  int n = 0;
-  for (std::int64_t dz = -1; dz <= 1; ++dz)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        if (dx != 0 || dy != 0 || dz != 0) offsets[n++] = (dz * py + dy) * px + dx;
-  std::vector<std::int64_t> frontier, next;
-  for (const auto& v : from) {
-    const std::int64_t i = paddedIndex(v[0] - w.origin[0], v[1] - w.origin[1], v[2] - w.origin[2]);
-    if (padded[i] == 0) continue;
-    padded[i] = 0;
-    frontier.push_back(i);
-  }
-  for (int d = 1; d <= maxDistance && !frontier.empty(); ++d) {
-    next.clear();
-    for (const std::int64_t i : frontier)
-      for (const std::int64_t o : offsets) {
-        const std::int64_t q = i + o;
-        if (padded[q] != kFar) continue;
-        padded[q] = static_cast<std::uint8_t>(d);
-        next.push_back(q);
-      }
-    std::swap(frontier, next);
-  }
-  std::vector<std::uint8_t> dist(w.values.size());
-  for (std::int64_t z = 0; z < sz; ++z)
-    for (std::int64_t y = 0; y < sy; ++y)
-      std::copy_n(padded.begin() + paddedIndex(0, y, z), sx, dist.begin() + (z * sy + y) * sx);
-  return dist;
+  static_assert(kFar == kBoxFar, "one far value");
+  std::vector<std::int64_t> at(from.size());
+  for (std::size_t k = 0; k < from.size(); ++k) at[k] = w.index(from[k][0], from[k][1], from[k][2]);
+  return boxChebyshevDistance(w.size, at, maxDistance);
 }
 
 // The seed's gas level: the mean of its voxels 2 or more voxels from its edge (NaN if fewer than
