@@ -21,7 +21,7 @@ void basis(double u, double v, double w, int terms, double* out) {
   out[4] = u * u, out[5] = v * v, out[6] = w * w, out[7] = u * v, out[8] = u * w, out[9] = v * w;
 }
 
-double median(std::vector<double> v) {
+double median(std::vector<double>& v) {  // reorders v
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
@@ -50,6 +50,8 @@ LocalBackground LocalBackground::fit(const std::vector<BackgroundSample>& sample
     return b;
   }
   std::vector<char> use(samples.size(), 1);
+  std::vector<double> residuals(samples.size()), absolute;
+  absolute.reserve(samples.size());
   for (int pass = 0; pass < 2; ++pass) {
     // The normal equations (a 10x10 at most, well conditioned in the normalised coordinates).
     const int m = b.terms_;
@@ -72,9 +74,8 @@ LocalBackground LocalBackground::fit(const std::vector<BackgroundSample>& sample
     }
     const Eigen::VectorXd c = a.ldlt().solve(y);
     for (int k = 0; k < b.terms_; ++k) b.coefficients_[k] = c(k);
-    std::vector<double> residuals(samples.size());
     for (int i = 0; i < n; ++i) residuals[i] = samples[i].value - b(samples[i].x, samples[i].y, samples[i].z);
-    std::vector<double> absolute;
+    absolute.clear();
     for (double r : residuals) absolute.push_back(std::abs(r));
     const double robustSigma = 1.4826 * median(absolute);
     b.residualSigma_ = robustSigma;
