@@ -8,7 +8,9 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <memory>
 
+#include "io/direct_read.h"
 #include "io/input_error.h"
 
 namespace ctvdb::io {
@@ -16,10 +18,15 @@ namespace {
 
 class RawFileSource final : public SliceSource {
  public:
-  RawFileSource(std::string path, ScanInfo info, std::int64_t offset, Endian endian)
+  RawFileSource(std::string path, ScanInfo info, std::int64_t offset, Endian endian, RawRead mode)
       : path_(std::move(path)), info_(info), offset_(offset), swap_(endian != hostEndian()) {
     file_ = std::fopen(path_.c_str(), "rb");
     if (!file_) throw InputError(path_, std::string("cannot open: ") + std::strerror(errno));
+    const bool direct = mode == RawRead::Direct ||
+                        (mode == RawRead::Auto && info_.totalBytes() >= kDirectFrom &&
+                         residentFraction(::fileno(file_), offset_, info_.totalBytes()) < 0.5);
+    if (direct) direct_ = std::make_unique<DirectReader>(path_);
+    if (direct_ && !direct_->ok()) direct_.reset();
   }
   ~RawFileSource() override {
     if (file_) std::fclose(file_);
@@ -31,24 +38,40 @@ class RawFileSource final : public SliceSource {
   void readSlices(std::int64_t z0, std::int64_t count, void* dst) override {
     const std::int64_t sliceBytes = info_.sliceBytes();
     const std::int64_t pos = offset_ + z0 * sliceBytes;
+    const std::size_t want = static_cast<std::size_t>(count * sliceBytes);
+    if (direct_) {
+      const std::int64_t got = direct_->read(pos, static_cast<std::int64_t>(want), dst);
+      if (got < 0) throw InputError(path_, std::string("read error: ") + std::strerror(errno));
+      if (got != static_cast<std::int64_t>(want)) throw truncated(z0, got);
+    } else {
+      readCached(pos, want, z0, dst);
+    }
+    if (swap_) swapBytes(dst, want / bytesPerVoxel(info_.type), bytesPerVoxel(info_.type));
+  }
+
+ private:
+  static constexpr std::int64_t kDirectFrom = std::int64_t(256) << 20;
+
+  InputError truncated(std::int64_t z0, std::int64_t got) const {
+    return InputError(path_, "truncated data: slice " + std::to_string(z0 + got / info_.sliceBytes()) + " of " +
+                                 std::to_string(info_.dims[2]) + " is missing");
+  }
+
+  void readCached(std::int64_t pos, std::size_t want, std::int64_t z0, void* dst) {
     if (pos != position_) {
       if (fseeko(file_, static_cast<off_t>(pos), SEEK_SET) != 0)
         throw InputError(path_, std::string("cannot seek: ") + std::strerror(errno));
       position_ = pos;
     }
-    const std::size_t want = static_cast<std::size_t>(count * sliceBytes);
     const std::size_t got = std::fread(dst, 1, want, file_);
     position_ += static_cast<std::int64_t>(got);
     if (got != want) {
       if (std::ferror(file_)) throw InputError(path_, std::string("read error: ") + std::strerror(errno));
-      throw InputError(path_, "truncated data: slice " + std::to_string(z0 + static_cast<std::int64_t>(got) / sliceBytes) +
-                                  " of " + std::to_string(info_.dims[2]) + " is missing");
+      throw truncated(z0, static_cast<std::int64_t>(got));
     }
     prefetch(position_, static_cast<std::int64_t>(want));
-    if (swap_) swapBytes(dst, want / bytesPerVoxel(info_.type), bytesPerVoxel(info_.type));
   }
 
- private:
   // Readers take slabs in z order: the kernel is asked to read the next one now, in the
   // background, while this one is built (its own readahead is 128 KB at a time, latency-bound on
   // a virtual disk). Only a hint: nothing happens for pages already cached or past the end.
@@ -65,6 +88,7 @@ class RawFileSource final : public SliceSource {
   bool swap_;
   std::FILE* file_ = nullptr;
   std::int64_t position_ = -1;
+  std::unique_ptr<DirectReader> direct_;  // set: the file is read past the page cache
 };
 
 }  // namespace
@@ -86,7 +110,7 @@ bool parseRawFileName(const std::string& path, std::array<std::int64_t, 3>* dims
 }
 
 SliceSourcePtr openRawData(const std::string& dataFile, const ScanInfo& info, std::int64_t headerBytes,
-                           Endian endian, bool exactSize, const std::string& describedBy) {
+                           Endian endian, bool exactSize, const std::string& describedBy, RawRead mode) {
   const std::string header = describedBy.empty() ? dataFile : describedBy;
   validateScanInfo(header, info);
   if (headerBytes < 0) throw InputError(header, "negative header size " + std::to_string(headerBytes));
@@ -110,7 +134,7 @@ SliceSourcePtr openRawData(const std::string& dataFile, const ScanInfo& info, st
   if (exactSize && have > need)
     throw InputError(dataFile, "header and data sizes disagree: " + what + " needs " + std::to_string(need) +
                                    " bytes, the file has " + std::to_string(have));
-  return std::make_unique<RawFileSource>(dataFile, info, headerBytes, endian);
+  return std::make_unique<RawFileSource>(dataFile, info, headerBytes, endian, mode);
 }
 
 SliceSourcePtr openRaw(const std::string& path, const RawOptions& options) {
