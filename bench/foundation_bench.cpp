@@ -13,6 +13,7 @@
 #include "bench/dense_histogram.h"
 #include "bench/process_memory.h"
 #include "io/open_scan.h"
+#include "io/raw_reader.h"
 #include "sparse/histogram.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/load_scan.h"
@@ -118,7 +119,9 @@ nlohmann::json ingestIntoReusedMemory(const IngestBenchArgs& a, std::int64_t bas
 
 void benchIngest(const IngestBenchArgs& a) {
   // Warm the cache through the reader, time a plain read from the page cache (the peer), then
-  // measure ingest's own time, CPU time and peak above the baseline.
+  // measure ingest's own time, CPU time and peak above the baseline. All of it through the page
+  // cache: a cold raw file would otherwise be read past it (io/direct_read.h), warming nothing.
+  io::setDefaultRawRead(io::RawRead::Cached);
   readThrough(a.scan.path, a.scan);
   const Timed read = readThrough(a.scan.path, a.scan);
   const std::int64_t baseline = currentResidentBytes();

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 
 #include "io/direct_read.h"
@@ -16,12 +17,15 @@
 namespace ctvdb::io {
 namespace {
 
+std::atomic<RawRead> defaultRead{RawRead::Auto};
+
 class RawFileSource final : public SliceSource {
  public:
   RawFileSource(std::string path, ScanInfo info, std::int64_t offset, Endian endian, RawRead mode)
       : path_(std::move(path)), info_(info), offset_(offset), swap_(endian != hostEndian()) {
     file_ = std::fopen(path_.c_str(), "rb");
     if (!file_) throw InputError(path_, std::string("cannot open: ") + std::strerror(errno));
+    if (mode == RawRead::Auto) mode = defaultRead.load();
     const bool direct = mode == RawRead::Direct ||
                         (mode == RawRead::Auto && info_.totalBytes() >= kDirectFrom &&
                          residentFraction(::fileno(file_), offset_, info_.totalBytes()) < 0.5);
@@ -92,6 +96,8 @@ class RawFileSource final : public SliceSource {
 };
 
 }  // namespace
+
+void setDefaultRawRead(RawRead mode) { defaultRead.store(mode); }
 
 bool parseRawFileName(const std::string& path, std::array<std::int64_t, 3>* dims, VoxelType* type) {
   const std::string name = path.substr(path.find_last_of('/') + 1);

@@ -25,6 +25,9 @@ bool parseRawFileName(const std::string& path, std::array<std::int64_t, 3>* dims
 // cache past the cache (io/direct_read.h), anything else through it; Cached and Direct force one
 // way (Direct falls back to the cache where the system refuses it).
 enum class RawRead { Auto, Cached, Direct };
+// What Auto means in this process from now on (Auto by default): `bench ingest`, which measures
+// ingest from the page cache, sets Cached so that its warming read warms the cache.
+void setDefaultRawRead(RawRead mode);
 
 // Opens `dataFile` and checks that it holds exactly headerBytes + info.totalBytes() bytes
 // (`exactSize`) or at least that many (!exactSize). `describedBy` names the header that

@@ -163,3 +163,36 @@ TEST(RawReader, ResidentFractionSeesTheCache) {
   EXPECT_LT(io::residentFraction(fd, 0, static_cast<std::int64_t>(all.size())), 0.5);
   ::close(fd);
 }
+
+// A direct read leaves a cold file out of the page cache, a cached read puts it in; Auto follows
+// the process default (bench ingest sets Cached). Where the file system refuses O_DIRECT both
+// read through the cache.
+TEST(RawReader, DirectReadsLeaveTheFileOutOfTheCache) {
+  test::TempDir dir;
+  const std::string path = dir.file("ramp.raw");
+  const std::array<std::int64_t, 3> dims{256, 256, 16};
+  writeRamp(path, dims, 0);
+  const std::int64_t bytes = dims[0] * dims[1] * dims[2] * 2;
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  const bool direct = io::DirectReader(path).ok();
+  auto readAll = [&](io::RawRead mode) {
+    ::fdatasync(fd);
+    ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    auto source = openRamp(path, dims, 0, mode);
+    std::vector<std::uint16_t> all(static_cast<std::size_t>(bytes / 2));
+    source->readSlices(0, dims[2], all.data());
+    return io::residentFraction(fd, 0, bytes);
+  };
+  if (direct) {
+    EXPECT_LT(readAll(io::RawRead::Direct), 0.5);
+    EXPECT_GT(readAll(io::RawRead::Cached), 0.9);
+    io::setDefaultRawRead(io::RawRead::Direct);
+    EXPECT_LT(readAll(io::RawRead::Auto), 0.5);
+    io::setDefaultRawRead(io::RawRead::Auto);
+    EXPECT_GT(readAll(io::RawRead::Auto), 0.9);  // 8 MB: below the size read past the cache
+  } else {
+    EXPECT_GT(readAll(io::RawRead::Direct), 0.9);
+  }
+  ::close(fd);
+}
