@@ -56,9 +56,8 @@ inline int labelBlockComponents(const std::uint8_t (&cls)[512], bool connectivit
           along[x] = a;
         }
         const int from = std::max(0, lo - 1), to = std::min(7, hi + 1);
+        const Mask& side = connectivity26 ? along : comp;  // what a word takes from its neighbour words
         for (int x = from; x <= to; ++x) {
-          // From the word's own voxels and its neighbour words' (for 26, their dilated masks).
-          const Mask& side = connectivity26 ? along : comp;
           const std::uint64_t across = (x - 1 >= lo ? side[x - 1] : 0) | (x + 1 <= hi ? side[x + 1] : 0);
           const std::uint64_t next = (along[x] | across | comp[x]) & in[x];
           if (next != comp[x]) {

@@ -98,8 +98,7 @@ struct OutsideDistance::Impl {
         const auto [lo, hi] = voxelBox(surface[i]);
         for (int a = 0; a < 3; ++a) centres.points[i][a] = 0.5 * double(lo[a] + hi[a]) * spacing[a];
         if (kind[surface[i]] != kSomeOutside) continue;
-        auto& bits = outsideVoxels[i];
-        bits.fill(0);
+        auto& bits = outsideVoxels[i];  // zero from the resize
         for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
           for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
             for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
