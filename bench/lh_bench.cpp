@@ -1,5 +1,6 @@
 // ctvdb bench lh SCAN: mirrored LH values over the whole scan (the median time of 5 runs, M
-// voxels/s, traced voxels), and what accuracy costs in time: a row per (step, maxSteps) in
+// voxels/s, traced voxels), the scalar lanes' time beside it (runs alternating; their values
+// compared), and what accuracy costs in time: a row per (step, maxSteps) in
 // {0.25, 0.5, 1} x {4, 8, 16, 32}
 // with its time and its error against a reference traced with step 0.1 and 200 steps.
 // Error measure: absolute difference of the LH values (as read) from the reference's, the mean
@@ -25,6 +26,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kLhRuns = 5;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  return x[x.size() / 2];
+}
 
 }  // namespace
 
@@ -42,18 +47,24 @@ void benchLh(const LhBenchArgs& a) {
   o.maxSteps = a.maxSteps;
   o.homogeneityThreshold = sparse::deriveHomogeneityThreshold(v, h);
   // The median of kLhRuns timed runs after a warm-up (thread pool, allocator, caches), as the
-  // render bench takes the median frame: one run on this shared machine varies by 20 %.
+  // render bench takes the median frame: one run on this shared machine varies by 20 %. Each
+  // run is followed by one with the scalar lanes, so that a drift in the machine moves both.
+  sparse::LhOptions scalar = o;
+  scalar.vectorLanes = false;
   sparse::computeLh(v, o);
-  std::vector<double> runs;
-  sparse::LhVolume lh;
+  sparse::computeLh(v, scalar);
+  std::vector<double> runs, scalarRuns;
+  sparse::LhVolume lh, lhScalar;
   for (int i = 0; i < kLhRuns; ++i) {
     t0 = Clock::now();
     lh = sparse::computeLh(v, o);
     runs.push_back(secondsSince(t0));
+    t0 = Clock::now();
+    lhScalar = sparse::computeLh(v, scalar);
+    scalarRuns.push_back(secondsSince(t0));
   }
-  std::vector<double> sorted = runs;
-  std::sort(sorted.begin(), sorted.end());
-  const double seconds = sorted[sorted.size() / 2];
+  const double seconds = median(runs), scalarSeconds = median(scalarRuns);
+  const sparse::LhError lanesDiffer = sparse::lhError(lhScalar, lh, v);
 
   nlohmann::json j;
   j["scan"] = a.scan.path;
@@ -67,6 +78,13 @@ void benchLh(const LhBenchArgs& a) {
   j["lh_seconds"] = seconds;
   j["lh_seconds_each_run"] = runs;
   j["lh_Mvoxels_per_s"] = voxels / seconds / 1e6;
+  j["vector_lanes"] = o.vectorLanes && sparse::lhVectorLanesAvailable();
+  j["scalar_lanes"] = {{"seconds", scalarSeconds},
+                       {"seconds_each_run", scalarRuns},
+                       {"Mvoxels_per_s", voxels / scalarSeconds / 1e6},
+                       {"speedup_of_the_headline", scalarSeconds / seconds},
+                       {"same_values", lanesDiffer.maxAbs == 0.0 && lhScalar.tracedVoxels() == lh.tracedVoxels() &&
+                                           lhScalar.limitedTraces() == lh.limitedTraces()}};
   j["traced_voxels"] = lh.tracedVoxels();
   j["traced_fraction"] = lh.tracedVoxels() / voxels;
   j["limited_traces"] = lh.limitedTraces();

@@ -13,6 +13,7 @@
 #include "sparse/leaf_layout.h"
 #include "sparse/leaf_stats.h"
 #include "sparse/lh_grid.h"
+#include "sparse/lh_lanes_avx2.h"
 #include "sparse/lh_typed.h"
 #include "sparse/vdb_write.h"
 #include "sparse/volume_grid.h"
@@ -45,6 +46,8 @@ double LhVolume::second(std::int64_t i, std::int64_t j, std::int64_t k) const {
              impl_->scale -
          impl_->offset * impl_->scale;
 }
+
+bool lhVectorLanesAvailable() { return lh_detail::lhLanesAvx2(); }
 
 double deriveHomogeneityThreshold(const Volume& /*volume*/, const Histograms& h) {
   const double gmax = h.gradientMax;

@@ -36,7 +36,13 @@ struct LhOptions {
   double homogeneityThreshold = -1;  // gradient magnitude in world units; < 0: derive from the scan
   double stepSize = 0.5;             // voxels
   int maxSteps = 16;
+  // Trace four at a time in AVX2 vectors where the CPU has AVX2 (sparse/lh_lanes_avx2.h); the
+  // same bits as one at a time (false), which bench lh times beside it.
+  bool vectorLanes = true;
 };
+
+// Whether LhOptions::vectorLanes takes effect here: a build for x86-64 on a CPU with AVX2.
+bool lhVectorLanesAvailable();
 
 // The threshold rule, from the density x gradient-magnitude histogram only:
 //   m = the median gradient magnitude of all voxels (linearly interpolated inside its bin)

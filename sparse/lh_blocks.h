@@ -16,6 +16,8 @@
 #include "sparse/block_gradient.h"
 #include "sparse/density_bins.h"
 #include "sparse/leaf_layout.h"
+#include "sparse/lh_lanes_avx2.h"
+#include "sparse/lh_trace.h"
 #include "sparse/lh_typed.h"
 #include "sparse/parallel_cancel.h"
 #include "sparse/sample_window.h"
@@ -34,42 +36,35 @@ ValueT toStored(double x) {
   }
 }
 
-// One trace along sign * gradient from a voxel, as the Tracer steps it.
-struct Trace {
-  double pos[3] = {0.0, 0.0, 0.0}, g[3] = {0.0, 0.0, 0.0};
-  double bestMag2 = 0.0, bestValue = 0.0;  // the lowest-gradient sample so far (the start included)
-  double sign = 1.0;
-  double result = 0.0;  // the density (stored units) where the trace ended
-  bool done = false, limited = false;
-
-  Trace() = default;
-  Trace(const double p[3], const double g0[3], double mag0, double v0, double s)
-      : pos{p[0], p[1], p[2]}, g{g0[0], g0[1], g0[2]}, bestMag2(mag0 * mag0), bestValue(v0), sign(s) {}
-  // Ends at the lowest-gradient sample so far: the step limit, the edge, or no direction left.
-  void endLimited() {
-    result = bestValue;
-    limited = done = true;
-  }
-};
-
 template <typename TreeT>
 class Tracer {
  public:
   Tracer(const BlockTable<TreeT>& table, const GradientScale& scale, const std::array<double, 3>& spacing,
          double threshold, const LhOptions& o)
-      : sampler_(table, scale), scale_(scale), threshold2_(threshold * threshold), step_(o.stepSize), maxSteps_(o.maxSteps) {
+      : sampler_(table, scale), c_(scale), vectorLanes_(o.vectorLanes && lhLanesAvx2()) {
     for (int a = 0; a < 3; ++a) {
-      invSpacing_[a] = 1.0 / spacing[a];
-      hi_[a] = static_cast<double>(table.dims()[a] - 1);
+      c_.invSpacing[a] = 1.0 / spacing[a];
+      c_.hi[a] = static_cast<double>(table.dims()[a] - 1);
     }
+    c_.threshold2 = threshold * threshold;
+    c_.step = o.stepSize;
+    c_.maxSteps = o.maxSteps;
   }
 
   // Steps the traces until each has ended, kLanes side by side: when one ends, the next waiting
   // trace takes its place. Every trace takes exactly the steps it would take alone. Each phase of
   // a step (advance, sample, settle) runs for all lanes in turn, so the core overlaps the lanes'
   // long dependency chains (sample -> gradient -> normalised step -> sample).
+  // With vector lanes (LhOptions::vectorLanes, on a CPU with AVX2), four at a time in vectors
+  // (sparse/lh_lanes_avx2.h), the same bits.
   template <int N>
   void run(Trace (&traces)[N], const SampleWindow<TreeT>& window) const {
+#ifdef CTVDB_LH_AVX2
+    if (vectorLanes_) {
+      runLanesAvx2(traces, window, c_, [this](const double (&p)[3]) { return sampler_.sample(p[0], p[1], p[2]); });
+      return;
+    }
+#endif
     Trace* lane[kLanes] = {};
     int steps[kLanes] = {}, waiting = 0, active = 0;
     auto refill = [&](int l) {
@@ -105,7 +100,7 @@ class Tracer {
     // The world gradient direction in index space, normalised there.
     double d[3], n2 = 0.0;
     for (int a = 0; a < 3; ++a) {
-      d[a] = t.g[a] * invSpacing_[a];
+      d[a] = t.g[a] * c_.invSpacing[a];
       n2 += d[a] * d[a];
     }
     const double n = std::sqrt(n2);
@@ -113,10 +108,10 @@ class Tracer {
       t.endLimited();
       return false;
     }
-    const double k = t.sign * step_ / n;
+    const double k = t.sign * c_.step / n;
     for (int a = 0; a < 3; ++a) {
       next[a] = t.pos[a] + k * d[a];
-      if (!(next[a] >= 0.0 && next[a] <= hi_[a])) {  // the edge
+      if (!(next[a] >= 0.0 && next[a] <= c_.hi[a])) {  // the edge
         t.endLimited();
         return false;
       }
@@ -127,16 +122,15 @@ class Tracer {
   // The sample at p: from `window` where it holds it (the same values), else from the block table.
   TrilinearSample sample(const double (&p)[3], const SampleWindow<TreeT>& window) const {
     TrilinearSample x;
-    if (!window.sample(p[0], p[1], p[2], scale_, &x)) x = sampler_.sample(p[0], p[1], p[2]);
+    if (!window.sample(p[0], p[1], p[2], c_.scale, &x)) x = sampler_.sample(p[0], p[1], p[2]);
     return x;
   }
 
   // Trace t moves to `next`, where sample x was taken; false (and t ended) at a homogeneous sample.
   bool settle(Trace& t, const double (&next)[3], const TrilinearSample& x) const {
     // |g| < threshold, compared squared.
-    if (x.magnitude2 < threshold2_ || x.magnitude2 == 0.0) {
-      t.result = x.value;
-      t.done = true;
+    if (x.magnitude2 < c_.threshold2 || x.magnitude2 == 0.0) {
+      t.endHomogeneous(x.value);
       return false;
     }
     if (x.magnitude2 < t.bestMag2) {
@@ -152,16 +146,14 @@ class Tracer {
 
   // True (and t ended) when trace t has taken the most steps it may.
   bool atLimit(Trace& t, int steps) const {
-    if (steps < maxSteps_) return false;
+    if (steps < c_.maxSteps) return false;
     t.endLimited();
     return true;
   }
 
   TrilinearSampler<TreeT> sampler_;
-  GradientScale scale_;
-  double threshold2_, step_;
-  int maxSteps_;
-  double invSpacing_[3], hi_[3];
+  TraceConstants c_;
+  bool vectorLanes_;
 };
 
 struct LocalCounts {
@@ -240,7 +232,7 @@ class BlockLh {
  private:
   // The boundary voxels of a block waiting to be traced, up to kGroup at a time: the two traces
   // of each go to Tracer::run together, which keeps its lanes busy from the group's queue.
-  static constexpr int kGroup = 16;
+  static constexpr int kGroup = 32;
   struct Boundary {
     explicit Boundary(ValueT c) : constant(c) {}
     // Adds a voxel; true when the group is full.

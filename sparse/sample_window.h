@@ -66,6 +66,12 @@ class SampleWindow {
     return true;
   }
 
+  // What the vector lanes (sparse/lh_lanes_avx2.h) read as sample() does: the voxels, the
+  // window's first index per axis, and the offset of each x row (0 .. kSide - 1) in the voxels.
+  const double* voxels() const { return v_.data(); }
+  const std::int64_t* low() const { return lo_; }
+  const int* rowOffsets() const { return rowX_; }
+
  private:
   static constexpr std::int64_t kNoColumn = INT64_MIN;
   static int slotOf(std::int64_t cx) { return static_cast<int>(((cx % 3) + 3) % 3); }

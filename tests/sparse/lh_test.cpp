@@ -292,11 +292,13 @@ double plainTrace(const sparse::TrilinearSampler<sparse::UInt16Tree>& sampler, c
 
 }  // namespace
 
-// The block tracer (traces side by side, samples from a dense window, windows that keep their
-// columns from one block to the next) gives every voxel exactly the pair that traces taken one by
-// one from the block table give: interior and border blocks, a scan of partial blocks, a short
-// step limit that many traces reach.
-TEST(Lh, EveryVoxelEqualsItsTracesTakenOneByOne) {
+// The block tracer (traces side by side, in vector lanes or scalar ones, samples from a dense
+// window, windows that keep their columns from one block to the next) gives every voxel exactly
+// the pair that traces taken one by one from the block table give: interior and border blocks, a
+// scan of partial blocks, a short step limit that many traces reach.
+class LhLanes : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LhLanes, EveryVoxelEqualsItsTracesTakenOneByOne) {
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 900.0);
   const Scan s = makeScan({45, 38, 29}, [&](std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -309,6 +311,7 @@ TEST(Lh, EveryVoxelEqualsItsTracesTakenOneByOne) {
   sparse::LhOptions o;
   o.stepSize = 0.7;
   o.maxSteps = 5;
+  o.vectorLanes = GetParam();
   const sparse::LhVolume lh = sparse::computeLh(volume, o);
   const auto& grid = static_cast<const sparse::UInt16Grid&>(*volume.impl().grid);
   const sparse::BlockTable<sparse::UInt16Tree> table(grid.tree(), s.info.dims);
@@ -337,6 +340,47 @@ TEST(Lh, EveryVoxelEqualsItsTracesTakenOneByOne) {
   EXPECT_EQ(lh.limitedTraces(), limited);
   EXPECT_GT(traced, 3000);
   EXPECT_GT(limited, 500);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lh, LhLanes, ::testing::Values(true, false),
+                         [](const auto& param) { return param.param ? "VectorLanes" : "ScalarLanes"; });
+
+// The vector lanes give the scalar lanes' bits: where the gradient's scale is a division (no
+// exact reciprocal), on noise, with traces up to the step limit, and with long traces on a wide
+// edge that leave the block's window (the scalar fallback). On x86-64
+// they must be there: otherwise both runs would be the scalar lanes.
+TEST(Lh, VectorLanesGiveTheScalarLanesBits) {
+#if defined(__x86_64__)
+  EXPECT_TRUE(sparse::lhVectorLanesAvailable());
+#endif
+  std::mt19937 rng(23);
+  std::normal_distribution<double> noise(0.0, 2500.0);
+  auto sphere = [&](double sigma, bool noisy) {
+    return makeScan({61, 40, 35}, [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+      const double v = kOutside + (kInside - kOutside) * 0.5 * std::erfc(sphereDistance(x, y, z) / (sigma * std::sqrt(2.0)));
+      return std::clamp(v + (noisy && x > 30 ? noise(rng) : 0.0), 0.0, 65535.0);
+    });
+  };
+  struct Case {
+    Scan scan;
+    double step;
+    int maxSteps;
+  };
+  Case cases[] = {{sphere(kSigma, true), 0.5, 16}, {sphere(4.0, false), 1.7, 6}};
+  cases[0].scan.info.spacing = {0.3, 0.3, 0.7};
+  for (const Case& c : cases) {
+    const sparse::Volume volume = c.scan.volume();
+    sparse::LhOptions vector;
+    vector.stepSize = c.step;
+    vector.maxSteps = c.maxSteps;
+    sparse::LhOptions scalar = vector;
+    scalar.vectorLanes = false;
+    const sparse::LhVolume a = sparse::computeLh(volume, vector);
+    const sparse::LhVolume b = sparse::computeLh(volume, scalar);
+    ASSERT_GT(a.tracedVoxels(), 5000);
+    EXPECT_GT(a.limitedTraces(), 500);
+    expectIdentical(c.scan, a, b);
+  }
 }
 
 TEST(Lh, ErrorAgainstItselfIsZeroAndAgainstACoarseRunSmall) {
