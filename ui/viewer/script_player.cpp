@@ -60,15 +60,31 @@ bool ScriptPlayer::toWindow(const panel::ScriptEvent& e, double x, double y, flo
   return true;
 }
 
+// The step that moves the cursor to window pixel (x, y).
+ScriptPlayer::Step ScriptPlayer::moveStep(float x, float y) {
+  Step s;
+  s.move = true;
+  s.x = x;
+  s.y = y;
+  return s;
+}
+
+// `at` (a cursor move) with button b pressed (down) or released.
+ScriptPlayer::Step ScriptPlayer::buttonStep(Step at, int b, bool down) {
+  at.button = b;
+  at.down = down;
+  return at;
+}
+
+// Appends s with the event's modifiers held.
+void ScriptPlayer::pushWithMods(const panel::ScriptEvent& e, Step s) {
+  s.mods = e.mods;
+  s.setMods = true;
+  steps_.push_back(s);
+}
+
 void ScriptPlayer::expand(const panel::ScriptEvent& e) {
   using K = panel::ScriptEvent::Kind;
-  const int b = buttonIndex(e.button);
-  auto mods = [&](Step s) {
-    s.mods = e.mods;
-    s.setMods = true;
-    return s;
-  };
-  float x = 0, y = 0;
   switch (e.kind) {
     case K::Wait: {
       Step s;
@@ -82,113 +98,88 @@ void ScriptPlayer::expand(const panel::ScriptEvent& e) {
       steps_.push_back(s);
       return;
     }
-    case K::Key: {
-      const auto codes = glfwKeysOf(e.key);
-      if (codes.empty()) {
-        host_.error("script line " + std::to_string(e.line) + ": key cannot be pressed");
-        return;
-      }
-      Step press;
-      press.key = codes[0];
-      press.down = true;
-      steps_.push_back(mods(press));
-      Step release;
-      release.key = codes[0];
-      release.down = false;
-      steps_.push_back(mods(release));
-      Step after;  // modifiers up
-      steps_.push_back(after);
-      return;
-    }
-    case K::Wheel: {
-      if (e.target != panel::ScriptTarget::Window) {
-        if (!toWindow(e, e.x, e.y, &x, &y)) return;
-        Step m;
-        m.move = true;
-        m.x = x;
-        m.y = y;
-        steps_.push_back(mods(m));
-      }
-      Step w;
-      w.wheel = static_cast<float>(e.wheel);
-      steps_.push_back(mods(w));
-      steps_.push_back(Step{});
-      return;
-    }
+    case K::Key: return expandKey(e);
+    case K::Wheel: return expandWheel(e);
     case K::Move: {
-      if (!toWindow(e, e.x, e.y, &x, &y)) return;
-      Step m;
-      m.move = true;
-      m.x = x;
-      m.y = y;
-      steps_.push_back(mods(m));
+      float x = 0, y = 0;
+      if (toWindow(e, e.x, e.y, &x, &y)) pushWithMods(e, moveStep(x, y));
       return;
     }
     case K::Down:
     case K::Up:
-    case K::Click: {
-      if (!toWindow(e, e.x, e.y, &x, &y)) return;
-      Step m;
-      m.move = true;
-      m.x = x;
-      m.y = y;
-      if (e.kind == K::Click) steps_.push_back(mods(m));
-      if (e.kind != K::Up) {
-        Step d = m;
-        d.button = b;
-        d.down = true;
-        steps_.push_back(mods(d));
-      }
-      if (e.kind != K::Down) {
-        Step u = m;
-        u.button = b;
-        u.down = false;
-        steps_.push_back(mods(u));
-      }
-      if (e.kind != K::Down) steps_.push_back(Step{});  // modifiers up after the release
-      return;
-    }
-    case K::Drag: {
-      float x0 = 0, y0 = 0;
-      if (!toWindow(e, e.x, e.y, &x0, &y0)) return;
-      std::vector<std::array<float, 2>> path;
-      const int n = std::max(1, e.steps);
-      for (int i = 1; i <= n; ++i) {
-        const double t = static_cast<double>(i) / n;
-        const double px = i == n ? e.x1 : e.x + (e.x1 - e.x) * t, py = i == n ? e.y1 : e.y + (e.y1 - e.y) * t;
-        // Intermediate points map like the ends; outside a zoomed canvas they are clamped by
-        // mapping through the panel rectangle linearly instead.
-        float wx = 0, wy = 0;
-        if (!toWindow(e, px, py, &wx, &wy)) return;
-        path.push_back({wx, wy});
-      }
-      Step m;
-      m.move = true;
-      m.x = x0;
-      m.y = y0;
-      steps_.push_back(mods(m));
-      Step d = m;
-      d.button = b;
-      d.down = true;
-      steps_.push_back(mods(d));
-      for (const auto& p : path) {
-        Step s;
-        s.move = true;
-        s.x = p[0];
-        s.y = p[1];
-        steps_.push_back(mods(s));
-      }
-      Step u;
-      u.move = true;
-      u.x = path.back()[0];
-      u.y = path.back()[1];
-      u.button = b;
-      u.down = false;
-      steps_.push_back(mods(u));
-      steps_.push_back(Step{});
-      return;
-    }
+    case K::Click: return expandPress(e);
+    case K::Drag: return expandDrag(e);
   }
+}
+
+// A key press and release with the event's modifiers, then the modifiers up.
+void ScriptPlayer::expandKey(const panel::ScriptEvent& e) {
+  const auto codes = glfwKeysOf(e.key);
+  if (codes.empty()) {
+    host_.error("script line " + std::to_string(e.line) + ": key cannot be pressed");
+    return;
+  }
+  Step press;
+  press.key = codes[0];
+  press.down = true;
+  pushWithMods(e, press);
+  Step release = press;
+  release.down = false;
+  pushWithMods(e, release);
+  steps_.push_back(Step{});  // modifiers up
+}
+
+// A wheel turn, over the event's point unless it targets the whole window.
+void ScriptPlayer::expandWheel(const panel::ScriptEvent& e) {
+  if (e.target != panel::ScriptTarget::Window) {
+    float x = 0, y = 0;
+    if (!toWindow(e, e.x, e.y, &x, &y)) return;
+    pushWithMods(e, moveStep(x, y));
+  }
+  Step w;
+  w.wheel = static_cast<float>(e.wheel);
+  pushWithMods(e, w);
+  steps_.push_back(Step{});
+}
+
+// down: press there; up: release there; click: move there, press, release. The modifiers go
+// up after a release.
+void ScriptPlayer::expandPress(const panel::ScriptEvent& e) {
+  using K = panel::ScriptEvent::Kind;
+  float x = 0, y = 0;
+  if (!toWindow(e, e.x, e.y, &x, &y)) return;
+  const Step at = moveStep(x, y);
+  const int b = buttonIndex(e.button);
+  if (e.kind == K::Click) pushWithMods(e, at);
+  if (e.kind != K::Up) pushWithMods(e, buttonStep(at, b, true));
+  if (e.kind != K::Down) {
+    pushWithMods(e, buttonStep(at, b, false));
+    steps_.push_back(Step{});
+  }
+}
+
+// Press at the start, e.steps cursor moves along the line to the end, release there.
+void ScriptPlayer::expandDrag(const panel::ScriptEvent& e) {
+  float x0 = 0, y0 = 0;
+  if (!toWindow(e, e.x, e.y, &x0, &y0)) return;
+  std::vector<Step> path;
+  const int n = std::max(1, e.steps);
+  for (int i = 1; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double px = i == n ? e.x1 : e.x + (e.x1 - e.x) * t, py = i == n ? e.y1 : e.y + (e.y1 - e.y) * t;
+    // Intermediate points map like the ends; outside a zoomed canvas they are clamped by
+    // mapping through the panel rectangle linearly instead.
+    float wx = 0, wy = 0;
+    if (!toWindow(e, px, py, &wx, &wy)) return;
+    path.push_back(moveStep(wx, wy));
+  }
+  const int b = buttonIndex(e.button);
+  const Step start = moveStep(x0, y0);
+  pushWithMods(e, start);
+  pushWithMods(e, buttonStep(start, b, true));
+  for (const Step& s : path) pushWithMods(e, s);
+  pushWithMods(e, buttonStep(path.back(), b, false));
+  steps_.push_back(Step{});
 }
 
 void ScriptPlayer::apply() {

@@ -60,7 +60,14 @@ class ScriptPlayer {
     int wait = 0;
     const panel::ScriptEvent* ui = nullptr;
   };
+  static Step moveStep(float x, float y);
+  static Step buttonStep(Step at, int b, bool down);
+  void pushWithMods(const panel::ScriptEvent& e, Step s);
   void expand(const panel::ScriptEvent& e);
+  void expandKey(const panel::ScriptEvent& e);
+  void expandWheel(const panel::ScriptEvent& e);
+  void expandPress(const panel::ScriptEvent& e);
+  void expandDrag(const panel::ScriptEvent& e);
   bool toWindow(const panel::ScriptEvent& e, double x, double y, float* wx, float* wy);
 
   std::vector<panel::ScriptEvent> events_;
