@@ -207,6 +207,67 @@ class SlabBuilder {
   std::array<double, 3> nonFinite_;
 };
 
+// The stored background: the scan type's (io), in the stored units for integer storage.
+template <typename ValueT>
+ValueT storedBackground(const io::ScanInfo& scan, double offset, double scale) {
+  if constexpr (std::is_integral_v<ValueT>)
+    return static_cast<ValueT>(std::clamp(std::round(defaultBackground(scan.type) / scale + offset), 0.0,
+                                          static_cast<double>(std::numeric_limits<ValueT>::max())));
+  else return static_cast<ValueT>(defaultBackground(scan.type));
+}
+
+// An empty fog-volume grid named "density" with the scan's spacing and origin.
+template <typename GridT>
+typename GridT::Ptr densityGrid(const io::ScanInfo& scan, typename GridT::ValueType background) {
+  auto grid = GridT::create(background);
+  grid->setName("density");
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  auto xform = openvdb::math::Transform::createLinearTransform(openvdb::math::Mat4d::identity());
+  xform->preScale(openvdb::Vec3d(scan.spacing[0], scan.spacing[1], scan.spacing[2]));
+  xform->postTranslate(openvdb::Vec3d(scan.origin[0], scan.origin[1], scan.origin[2]));
+  grid->setTransform(xform);
+  return grid;
+}
+
+// What the blocks found about the values, merged in block order.
+struct IngestTotals {
+  double minValue = std::numeric_limits<double>::infinity(), maxValue = -std::numeric_limits<double>::infinity();
+  std::int64_t nonFinite = 0, firstNonFinite = -1;
+  double maxError = 0.0;
+
+  template <typename LeafT>
+  void add(const BlockResult<LeafT>& block) {
+    minValue = std::min(minValue, block.minValue);
+    maxValue = std::max(maxValue, block.maxValue);
+    if (block.nonFinite && (firstNonFinite < 0 || block.firstNonFinite < firstNonFinite))
+      firstNonFinite = block.firstNonFinite;
+    nonFinite += block.nonFinite;
+    maxError = std::max(maxError, block.maxError);
+  }
+};
+
+// The Volume of an ingested grid: its storage type, the stored units, the totals and the hash.
+template <typename GridT>
+Volume ingestedVolume(typename GridT::Ptr grid, const io::SliceSource& source, const IngestOptions& options,
+                      double offset, double scale, const IngestTotals& totals, std::uint64_t contentHash) {
+  auto impl = std::make_shared<Volume::Impl>();
+  impl->grid = grid;
+  VolumeInfo& info = impl->info;
+  info.scan = source.info();
+  info.storage = std::is_same_v<GridT, UInt8Grid> ? StorageType::UInt8
+                 : std::is_same_v<GridT, UInt16Grid> ? StorageType::UInt16
+                                                      : StorageType::Float;
+  info.offset = offset;
+  info.scale = scale;
+  if (options.quantize && info.scan.type == io::VoxelType::Float32) info.quantizationError = totals.maxError;
+  info.minValue = totals.minValue;
+  info.maxValue = totals.maxValue;
+  info.airBelow = options.airBelow;
+  info.contentHash = contentHash;
+  info.sourcePath = source.path();
+  return Volume(impl);
+}
+
 }  // namespace ingest_detail
 
 // Slices [bz0 * 8, bz1 * 8) of the scan; the content hash only for the whole scan (bz0 == 0 and
@@ -220,19 +281,8 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   using ValueT = typename GridT::ValueType;
   const io::ScanInfo& scan = source.info();
   io::validateScanInfo(source.path(), scan);
-  ValueT background{};
-  if constexpr (std::is_integral_v<ValueT>)
-    background = static_cast<ValueT>(std::clamp(std::round(defaultBackground(scan.type) / scale + offset), 0.0,
-                                                static_cast<double>(std::numeric_limits<ValueT>::max())));
-  else background = static_cast<ValueT>(defaultBackground(scan.type));
-
-  auto grid = GridT::create(background);
-  grid->setName("density");
-  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-  auto xform = openvdb::math::Transform::createLinearTransform(openvdb::math::Mat4d::identity());
-  xform->preScale(openvdb::Vec3d(scan.spacing[0], scan.spacing[1], scan.spacing[2]));
-  xform->postTranslate(openvdb::Vec3d(scan.origin[0], scan.origin[1], scan.origin[2]));
-  grid->setTransform(xform);
+  const ValueT background = ingest_detail::storedBackground<ValueT>(scan, offset, scale);
+  auto grid = ingest_detail::densityGrid<GridT>(scan, background);
 
   const std::int64_t nbx = (scan.dims[0] + 7) / 8, nby = (scan.dims[1] + 7) / 8, nbz = (scan.dims[2] + 7) / 8;
   const std::size_t slabVoxels = static_cast<std::size_t>(scan.sliceVoxels() * kLeafDim);
@@ -250,9 +300,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   ContentHash hash(scan, options);
   auto slices = [&](std::int64_t bz) { return std::min<std::int64_t>(kLeafDim, scan.dims[2] - bz * kLeafDim); };
 
-  double minValue = std::numeric_limits<double>::infinity(), maxValue = -minValue;
-  std::int64_t nonFinite = 0, firstNonFinite = -1;
-  double maxError = 0.0;
+  ingest_detail::IngestTotals totals;
   auto acc = grid->getAccessor();
   if (progress) progress->start("Reading scan");
   // Read (and hash) in z order; build a slab's blocks in parallel; insert in block order, so the
@@ -277,12 +325,7 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   const auto insert = [&](std::int64_t bz, int slot) {
     const std::int64_t z0 = bz * kLeafDim;
     for (auto& block : blocks[slot]) {
-      minValue = std::min(minValue, block.minValue);
-      maxValue = std::max(maxValue, block.maxValue);
-      if (block.nonFinite && (firstNonFinite < 0 || block.firstNonFinite < firstNonFinite))
-        firstNonFinite = block.firstNonFinite;
-      nonFinite += block.nonFinite;
-      maxError = std::max(maxError, block.maxError);
+      totals.add(block);
       if (block.kind == Result::Leaf) acc.addLeaf(block.leaf.release());
       else if (block.kind == Result::Tile) {
         const std::size_t b = static_cast<std::size_t>(&block - blocks[slot].data());
@@ -296,24 +339,9 @@ Volume ingestTyped(io::SliceSource& source, const IngestOptions& options, io::In
   if (progress) progress->end();
   const std::uint64_t contentHash = whole ? hash.digest() : 0;
 
-  if (nonFinite > 0 && report) reportNonFinite(source.path(), scan, options, nonFinite, firstNonFinite);
-
-  auto impl = std::make_shared<Volume::Impl>();
-  impl->grid = grid;
-  VolumeInfo& info = impl->info;
-  info.scan = scan;
-  info.storage = std::is_same_v<GridT, UInt8Grid> ? StorageType::UInt8
-                 : std::is_same_v<GridT, UInt16Grid> ? StorageType::UInt16
-                                                      : StorageType::Float;
-  info.offset = offset;
-  info.scale = scale;
-  if (options.quantize && scan.type == io::VoxelType::Float32) info.quantizationError = maxError;
-  info.minValue = minValue;
-  info.maxValue = maxValue;
-  info.airBelow = options.airBelow;
-  info.contentHash = contentHash;
-  info.sourcePath = source.path();
-  return Volume(impl);
+  if (totals.nonFinite > 0 && report)
+    reportNonFinite(source.path(), scan, options, totals.nonFinite, totals.firstNonFinite);
+  return ingest_detail::ingestedVolume<GridT>(grid, source, options, offset, scale, totals, contentHash);
 }
 
 }  // namespace ctvdb::sparse
