@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -222,98 +223,131 @@ struct Token {
   int line;
 };
 
-}  // namespace
-
-TransferFunction2D parseTransferFunction2D(const std::string& text, const std::string& nameForErrors) {
-  std::vector<Token> tokens;
-  int lastLine = 0;
-  {
+// The words of a .tfd file with their lines, read one by one; errors name the file and the line.
+class TokenReader {
+ public:
+  TokenReader(const std::string& text, std::string nameForErrors) : name_(std::move(nameForErrors)) {
     std::istringstream in(text);
     std::string line;
     while (std::getline(in, line)) {
-      ++lastLine;
+      ++lastLine_;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       std::istringstream words(line);
-      for (std::string s; words >> s;) tokens.push_back({s, lastLine});
+      for (std::string s; words >> s;) tokens_.push_back({s, lastLine_});
     }
+    if (lastLine_ == 0) lastLine_ = 1;
   }
-  if (lastLine == 0) lastLine = 1;
-  std::size_t pos = 0;
-  auto lineOf = [&]() { return pos < tokens.size() ? tokens[pos].line : lastLine; };
-  auto fail = [&](const std::string& what, int line) {
-    throw InputError(nameForErrors, "line " + std::to_string(line) + ": " + what);
-  };
-  auto expectWord = [&](const std::string& word, const std::string& what) {
-    if (pos >= tokens.size()) fail("expected " + what + ", got the end of the file", lastLine);
-    if (tokens[pos].text != word) fail("expected " + what + ", got '" + tokens[pos].text + "'", tokens[pos].line);
-    ++pos;
-  };
-  auto number = [&](const std::string& what) {
-    if (pos >= tokens.size()) fail("expected " + what + ", got the end of the file", lastLine);
-    double v;
-    if (!parseDouble(tokens[pos].text, &v)) fail("bad number for " + what + ": '" + tokens[pos].text + "'", tokens[pos].line);
-    if (!std::isfinite(v)) fail(what + " is not finite: '" + tokens[pos].text + "'", tokens[pos].line);
-    ++pos;
-    return v;
-  };
 
-  const char* header[] = {"transfer", "function", "definition.2D", ":"};
-  for (const char* h : header) {
-    if (pos >= tokens.size() || tokens[pos].text != h)
-      fail("expected the header 'transfer function definition.2D :'", lineOf());
-    ++pos;
+  bool atEnd() const { return pos_ >= tokens_.size(); }
+  const Token& peek() const { return tokens_[pos_]; }
+  bool peekIs(const std::string& word) const { return !atEnd() && peek().text == word; }
+  // The line of the next word (the last line at the end).
+  int line() const { return atEnd() ? lastLine_ : peek().line; }
+  void skip() { ++pos_; }
+
+  [[noreturn]] void fail(const std::string& what, int line) const {
+    throw InputError(name_, "line " + std::to_string(line) + ": " + what);
+  }
+  [[noreturn]] void failHere(const std::string& what) const { fail(what, line()); }
+
+  // The next word, which must be `word`; `what` names it in the error.
+  void expect(const std::string& word, const std::string& what) {
+    if (atEnd()) failHere("expected " + what + ", got the end of the file");
+    if (peek().text != word) failHere("expected " + what + ", got '" + peek().text + "'");
+    skip();
+  }
+  // The next word as a finite number.
+  double number(const std::string& what) {
+    if (atEnd()) failHere("expected " + what + ", got the end of the file");
+    double v;
+    if (!parseDouble(peek().text, &v)) failHere("bad number for " + what + ": '" + peek().text + "'");
+    if (!std::isfinite(v)) failHere(what + " is not finite: '" + peek().text + "'");
+    skip();
+    return v;
+  }
+
+ private:
+  std::string name_;
+  std::vector<Token> tokens_;
+  std::size_t pos_ = 0;
+  int lastLine_ = 0;
+};
+
+// "type: 2 K": the widget kind K (0 solid, 1 peak, 2 gauss, 3 free).
+WidgetKind parseNodeType(TokenReader& in) {
+  in.expect("type:", "'type:'");
+  const int typeLine = in.line();
+  const double marker = in.number("the type's first number");
+  const double kind = in.number("the widget kind");
+  if (marker != 2.0)
+    in.fail("unsupported node type '" + shortest(marker) + " " + shortest(kind) + "' (the first number must be 2)", typeLine);
+  if (kind != 0.0 && kind != 1.0 && kind != 2.0 && kind != 3.0)
+    in.fail("unknown widget kind " + shortest(kind) + " (0 solid, 1 peak, 2 gauss, 3 free)", typeLine);
+  return static_cast<WidgetKind>(static_cast<int>(kind));
+}
+
+// "color: ..." 4 components 0..255 (a free widget: 4 or 16, one RGBA a vertex) into wd.rgba.
+void parseNodeColour(TokenReader& in, Widget& wd) {
+  in.expect("color:", "'color:'");
+  const int colourLine = in.line();
+  std::vector<double> c;
+  while (!in.atEnd() && !in.peekIs("position:")) {
+    const int l = in.line();
+    const double v = in.number("a colour component");
+    if (v < 0.0 || v > 255.0) in.fail("colour component " + shortest(v) + " is outside 0..255", l);
+    c.push_back(v / 255.0);
+  }
+  const std::size_t want = wd.kind == WidgetKind::Free ? 16 : 4;
+  if (c.size() != 4 && c.size() != want)
+    in.fail(std::string("expected ") + (want == 16 ? "4 or 16" : "4") + " colour components for this node, got " +
+                std::to_string(c.size()),
+            colourLine);
+  for (int v = 0; v < 4; ++v)
+    for (int k = 0; k < 4; ++k) wd.rgba[v][k] = c.size() == 16 ? c[v * 4 + k] : c[k];
+}
+
+// "position: X Y W H", the size positive.
+void parseNodePosition(TokenReader& in, Widget& wd) {
+  in.expect("position:", "'position:'");
+  const int posLine = in.line();
+  wd.x = in.number("X");
+  wd.y = in.number("Y");
+  wd.w = in.number("W");
+  wd.h = in.number("H");
+  if (!(wd.w > 0) || !(wd.h > 0))
+    in.fail("the node's size " + shortest(wd.w) + " x " + shortest(wd.h) + " is not positive", posLine);
+}
+
+// One "node: type: ... color: ... position: ..." after its "node:".
+Widget parseNode(TokenReader& in) {
+  Widget wd;
+  wd.kind = parseNodeType(in);
+  parseNodeColour(in, wd);
+  parseNodePosition(in, wd);
+  return wd;
+}
+
+}  // namespace
+
+TransferFunction2D parseTransferFunction2D(const std::string& text, const std::string& nameForErrors) {
+  TokenReader in(text, nameForErrors);
+  for (const char* h : {"transfer", "function", "definition.2D", ":"}) {
+    if (!in.peekIs(h)) in.failHere("expected the header 'transfer function definition.2D :'");
+    in.skip();
   }
   TransferFunction2D tf;
-  bool ended = false;
-  while (pos < tokens.size()) {
-    const Token& t = tokens[pos];
-    if (t.text == "end") {
-      ++pos;
-      expectWord("TFD", "'end TFD'");
-      ended = true;
-      break;
+  while (!in.atEnd()) {
+    if (in.peekIs("end")) {
+      in.skip();
+      in.expect("TFD", "'end TFD'");
+      if (!in.atEnd()) in.failHere("unexpected '" + in.peek().text + "' after 'end TFD'");
+      return tf;
     }
-    if (t.text != "node:") fail("expected 'node:' or 'end TFD', got '" + t.text + "'", t.line);
-    ++pos;
-    expectWord("type:", "'type:'");
-    const int typeLine = lineOf();
-    const double marker = number("the type's first number");
-    const double kind = number("the widget kind");
-    if (marker != 2.0)
-      fail("unsupported node type '" + shortest(marker) + " " + shortest(kind) + "' (the first number must be 2)", typeLine);
-    if (kind != 0.0 && kind != 1.0 && kind != 2.0 && kind != 3.0)
-      fail("unknown widget kind " + shortest(kind) + " (0 solid, 1 peak, 2 gauss, 3 free)", typeLine);
-    Widget wd;
-    wd.kind = static_cast<WidgetKind>(static_cast<int>(kind));
-    expectWord("color:", "'color:'");
-    const int colourLine = lineOf();
-    std::vector<double> c;
-    while (pos < tokens.size() && tokens[pos].text != "position:") {
-      const int l = tokens[pos].line;
-      const double v = number("a colour component");
-      if (v < 0.0 || v > 255.0) fail("colour component " + shortest(v) + " is outside 0..255", l);
-      c.push_back(v / 255.0);
-    }
-    const std::size_t want = wd.kind == WidgetKind::Free ? 16 : 4;
-    if (c.size() != 4 && c.size() != want)
-      fail(std::string("expected ") + (want == 16 ? "4 or 16" : "4") + " colour components for this node, got " +
-               std::to_string(c.size()),
-           colourLine);
-    for (int v = 0; v < 4; ++v)
-      for (int k = 0; k < 4; ++k) wd.rgba[v][k] = c.size() == 16 ? c[v * 4 + k] : c[k];
-    expectWord("position:", "'position:'");
-    const int posLine = lineOf();
-    wd.x = number("X");
-    wd.y = number("Y");
-    wd.w = number("W");
-    wd.h = number("H");
-    if (!(wd.w > 0) || !(wd.h > 0))
-      fail("the node's size " + shortest(wd.w) + " x " + shortest(wd.h) + " is not positive", posLine);
-    tf.widgets.push_back(wd);
+    if (!in.peekIs("node:")) in.failHere("expected 'node:' or 'end TFD', got '" + in.peek().text + "'");
+    in.skip();
+    tf.widgets.push_back(parseNode(in));
   }
-  if (!ended) fail("missing 'end TFD'", lastLine);
-  if (pos < tokens.size()) fail("unexpected '" + tokens[pos].text + "' after 'end TFD'", tokens[pos].line);
-  return tf;
+  in.failHere("missing 'end TFD'");
 }
 
 TransferFunction2D readTransferFunction2D(const std::string& path) {
