@@ -128,17 +128,87 @@ Mods parseMods(const std::vector<Word>& words, std::size_t i) {
   return mods;
 }
 
+// "ui NAME ARGS...".
+ScriptEvent parseUi(const std::vector<Word>& words) {
+  if (words.size() < 2 || words[1].text.empty()) throw LineError("'ui' needs a command name");
+  ScriptEvent e;
+  e.kind = ScriptEvent::Kind::Ui;
+  e.command = lower(words[1].text);
+  for (std::size_t k = 2; k < words.size(); ++k) e.args.push_back(words[k].text);
+  return e;
+}
+
+// The button word at words[a] of event `head`.
+MouseButton parseButtonArg(const std::vector<Word>& words, std::size_t a, const std::string& head) {
+  if (a >= words.size()) throw LineError("'" + head + "' needs a button (left, right, middle)");
+  MouseButton b;
+  if (!parseButton(words[a].text, &b)) throw LineError("unknown button '" + words[a].text + "' (left, right, middle)");
+  return b;
+}
+
+// "drag BUTTON X0 Y0 X1 Y1 [STEPS] [MODS]" from words[a] (the button).
+void parseDrag(const std::vector<Word>& words, std::size_t a, ScriptEvent& e) {
+  e.kind = ScriptEvent::Kind::Drag;
+  e.button = parseButtonArg(words, a, "drag");
+  e.x = number(words, a + 1, "X0");
+  e.y = number(words, a + 2, "Y0");
+  e.x1 = number(words, a + 3, "X1");
+  e.y1 = number(words, a + 4, "Y1");
+  std::size_t k = a + 5;
+  if (k < words.size() && isNumber(words[k].text)) {
+    e.steps = integer(words, k, "STEPS");
+    if (e.steps < 1) throw LineError("STEPS must be at least 1");
+    ++k;
+  }
+  e.mods = parseMods(words, k);
+}
+
+// "wheel [X Y] DY [MODS]" from words[a]; the point only over a panel.
+void parseWheel(const std::vector<Word>& words, std::size_t a, bool panel, ScriptEvent& e) {
+  e.kind = ScriptEvent::Kind::Wheel;
+  if (panel) {
+    e.x = number(words, a, "X");
+    e.y = number(words, a + 1, "Y");
+    a += 2;
+  }
+  e.wheel = number(words, a, "DY");
+  e.mods = parseMods(words, a + 1);
+}
+
+// "key NAME [MODS]" from words[a], NAME possibly a chord ("alt+1", "ctrl+shift+s").
+void parseKeyEvent(const std::vector<Word>& words, std::size_t a, ScriptEvent& e) {
+  e.kind = ScriptEvent::Kind::Key;
+  if (a >= words.size()) throw LineError("'key' needs a key name");
+  std::string name = words[a].text;
+  Mods chordMods = kNoMods;
+  while (true) {
+    const auto plus = name.find('+');
+    if (plus == std::string::npos || plus + 1 >= name.size()) break;
+    Mods m;
+    if (!parseMod(name.substr(0, plus), &m)) break;
+    if (chordMods & m) throw LineError("modifier given twice in '" + words[a].text + "'");
+    chordMods |= m;
+    name = name.substr(plus + 1);
+  }
+  if (!parseKey(name, &e.key)) throw LineError("unknown key '" + name + "'");
+  const Mods rest = parseMods(words, a + 1);
+  if (rest & chordMods) throw LineError("modifier given twice");
+  e.mods = chordMods | rest;
+}
+
+// "wait FRAMES" from words[a].
+void parseWait(const std::vector<Word>& words, std::size_t a, ScriptEvent& e) {
+  e.kind = ScriptEvent::Kind::Wait;
+  e.frames = integer(words, a, "FRAMES");
+  if (e.frames < 0) throw LineError("FRAMES must be >= 0");
+  if (a + 1 < words.size()) throw LineError("unexpected '" + words[a + 1].text + "'");
+}
+
 ScriptEvent parseLine(const std::vector<Word>& words) {
+  std::string head = lower(words[0].text);
+  if (head == "ui") return parseUi(words);
   ScriptEvent e;
   std::size_t i = 0;
-  std::string head = lower(words[0].text);
-  if (head == "ui") {
-    if (words.size() < 2 || words[1].text.empty()) throw LineError("'ui' needs a command name");
-    e.kind = ScriptEvent::Kind::Ui;
-    e.command = lower(words[1].text);
-    for (std::size_t k = 2; k < words.size(); ++k) e.args.push_back(words[k].text);
-    return e;
-  }
   ScriptTarget target;
   if (parseTarget(head, &target)) {
     e.target = target;
@@ -155,60 +225,18 @@ ScriptEvent parseLine(const std::vector<Word>& words) {
     e.mods = parseMods(words, a + 2);
   } else if (head == "down" || head == "up" || head == "click") {
     e.kind = head == "down" ? ScriptEvent::Kind::Down : head == "up" ? ScriptEvent::Kind::Up : ScriptEvent::Kind::Click;
-    if (a >= words.size()) throw LineError("'" + head + "' needs a button (left, right, middle)");
-    if (!parseButton(words[a].text, &e.button)) throw LineError("unknown button '" + words[a].text + "' (left, right, middle)");
+    e.button = parseButtonArg(words, a, head);
     e.x = number(words, a + 1, "X");
     e.y = number(words, a + 2, "Y");
     e.mods = parseMods(words, a + 3);
   } else if (head == "drag") {
-    e.kind = ScriptEvent::Kind::Drag;
-    if (a >= words.size()) throw LineError("'drag' needs a button (left, right, middle)");
-    if (!parseButton(words[a].text, &e.button)) throw LineError("unknown button '" + words[a].text + "' (left, right, middle)");
-    e.x = number(words, a + 1, "X0");
-    e.y = number(words, a + 2, "Y0");
-    e.x1 = number(words, a + 3, "X1");
-    e.y1 = number(words, a + 4, "Y1");
-    std::size_t k = a + 5;
-    if (k < words.size() && isNumber(words[k].text)) {
-      e.steps = integer(words, k, "STEPS");
-      if (e.steps < 1) throw LineError("STEPS must be at least 1");
-      ++k;
-    }
-    e.mods = parseMods(words, k);
+    parseDrag(words, a, e);
   } else if (head == "wheel") {
-    e.kind = ScriptEvent::Kind::Wheel;
-    std::size_t k = a;
-    if (panel) {
-      e.x = number(words, k, "X");
-      e.y = number(words, k + 1, "Y");
-      k += 2;
-    }
-    e.wheel = number(words, k, "DY");
-    e.mods = parseMods(words, k + 1);
+    parseWheel(words, a, panel, e);
   } else if (head == "key" && !panel) {
-    e.kind = ScriptEvent::Kind::Key;
-    if (a >= words.size()) throw LineError("'key' needs a key name");
-    std::string name = words[a].text;
-    // A chord "alt+1", "ctrl+shift+s".
-    Mods chordMods = kNoMods;
-    while (true) {
-      const auto plus = name.find('+');
-      if (plus == std::string::npos || plus + 1 >= name.size()) break;
-      Mods m;
-      if (!parseMod(name.substr(0, plus), &m)) break;
-      if (chordMods & m) throw LineError("modifier given twice in '" + words[a].text + "'");
-      chordMods |= m;
-      name = name.substr(plus + 1);
-    }
-    if (!parseKey(name, &e.key)) throw LineError("unknown key '" + name + "'");
-    const Mods rest = parseMods(words, a + 1);
-    if (rest & chordMods) throw LineError("modifier given twice");
-    e.mods = chordMods | rest;
+    parseKeyEvent(words, a, e);
   } else if (head == "wait" && !panel) {
-    e.kind = ScriptEvent::Kind::Wait;
-    e.frames = integer(words, a, "FRAMES");
-    if (e.frames < 0) throw LineError("FRAMES must be >= 0");
-    if (a + 1 < words.size()) throw LineError("unexpected '" + words[a + 1].text + "'");
+    parseWait(words, a, e);
   } else {
     throw LineError("unknown event '" + words[i].text + "'" +
                     (panel ? " (move, down, up, click, drag, wheel)"
