@@ -100,13 +100,11 @@ void writeVolumeVdb(const Volume& volume, const std::string& path, bool asFloat,
   writeGridsAtomically(path, openvdb::GridCPtrVec{grid}, progress);
 }
 
-Volume readVolumeVdb(const std::string& path) {
-  initializeGrids();
+namespace {
+
+// The grid named "density" of an open .vdb file (delayed loading), else its first FloatGrid.
+openvdb::GridBase::Ptr readDensityGrid(const std::string& path) {
   openvdb::GridBase::Ptr grid;
-  // Pages of the mapping that are touched (reading the topology passes every page of the file)
-  // would count in the resident set on top of the leaves loaded from them (an 8 GB scan's render
-  // peaked at 19 GB): a thread gives them back from the first read on, as long as the tree lives.
-  auto releaser = std::make_shared<MappedPageReleaser>(path, 50);
   try {
     openvdb::io::File file(path);
     // Delayed loading: the file is memory-mapped and a leaf's voxels are read when first touched
@@ -125,13 +123,65 @@ Volume readVolumeVdb(const std::string& path) {
           break;
         }
     }
-    if (!grid) throw io::InputError(path, "no grid named \"density\" and no FloatGrid in the file");
-  } catch (const io::InputError&) {
-    throw;
   } catch (const std::exception& e) {
     throw io::InputError(path, std::string("not a readable OpenVDB file: ") + e.what());
   }
+  if (!grid) throw io::InputError(path, "no grid named \"density\" and no FloatGrid in the file");
+  return grid;
+}
 
+// A foreign FloatGrid as a scan: its active bounding box, moved to start at index 0, its voxels
+// finite; fills info's dims, type, origin, value range and content hash.
+openvdb::FloatGrid::Ptr foreignGridAsScan(const openvdb::FloatGrid& fgrid, const std::string& path, VolumeInfo& info) {
+  const openvdb::CoordBBox box = fgrid.evalActiveVoxelBoundingBox();
+  if (box.empty()) throw io::InputError(path, "the FloatGrid \"" + fgrid.getName() + "\" has no active voxels");
+  const openvdb::Coord d = box.dim();
+  info.scan.dims = {d.x(), d.y(), d.z()};
+  info.scan.type = io::VoxelType::Float32;
+  io::validateScanInfo(path, info.scan);
+  auto moved = openvdb::FloatGrid::create(fgrid.background());
+  auto acc = moved->getAccessor();
+  double lo = INFINITY, hi = -INFINITY;
+  const auto src = fgrid.getConstAccessor();
+  // The cache key hashes the voxels slice by slice, X fastest, as for a float32 raw file of
+  // these dims: the same voxels give the same key whatever the file, edited ones another.
+  ContentHash hash(info.scan, IngestOptions{});
+  std::vector<float> slice(static_cast<std::size_t>(info.scan.sliceVoxels()));
+  for (int z = box.min().z(); z <= box.max().z(); ++z) {
+    std::size_t n = 0;
+    for (int y = box.min().y(); y <= box.max().y(); ++y)
+      for (int x = box.min().x(); x <= box.max().x(); ++x) {
+        const float v = src.getValue(openvdb::Coord(x, y, z));
+        if (!std::isfinite(v)) throw io::InputError(path, "NaN or Inf at index (" + std::to_string(x) + ", " +
+                                                              std::to_string(y) + ", " + std::to_string(z) + ")");
+        lo = std::min<double>(lo, v);
+        hi = std::max<double>(hi, v);
+        slice[n++] = v;
+        if (v != fgrid.background()) acc.setValue(openvdb::Coord(x, y, z) - box.min(), v);
+      }
+    hash.update(slice.data(), slice.size() * sizeof(float));
+  }
+  moved->tree().prune();
+  auto xform = fgrid.transform().copy();
+  xform->preTranslate(openvdb::Vec3d(box.min().x(), box.min().y(), box.min().z()));
+  moved->setTransform(xform);
+  const openvdb::Vec3d o = moved->indexToWorld(openvdb::Vec3d(0, 0, 0));
+  info.scan.origin = {o[0], o[1], o[2]};
+  info.minValue = lo;
+  info.maxValue = hi;
+  info.contentHash = hash.digest();
+  return moved;
+}
+
+}  // namespace
+
+Volume readVolumeVdb(const std::string& path) {
+  initializeGrids();
+  // Pages of the mapping that are touched (reading the topology passes every page of the file)
+  // would count in the resident set on top of the leaves loaded from them (an 8 GB scan's render
+  // peaked at 19 GB): a thread gives them back from the first read on, as long as the tree lives.
+  auto releaser = std::make_shared<MappedPageReleaser>(path, 50);
+  openvdb::GridBase::Ptr grid = readDensityGrid(path);
   auto impl = std::make_shared<Volume::Impl>();
   releaseMappedPages(path);
   impl->keepAlive = releaser;
@@ -139,46 +189,10 @@ Volume readVolumeVdb(const std::string& path) {
   if (readVolumeInfo(*grid, path, &info)) {
     impl->grid = grid;
   } else {
-    // A foreign FloatGrid: the scan is its active bounding box, moved to start at index 0.
-    auto fgrid = openvdb::gridPtrCast<openvdb::FloatGrid>(grid);
-    const openvdb::CoordBBox box = fgrid->evalActiveVoxelBoundingBox();
-    if (box.empty()) throw io::InputError(path, "the FloatGrid \"" + grid->getName() + "\" has no active voxels");
-    const openvdb::Coord d = box.dim();
-    info.scan.dims = {d.x(), d.y(), d.z()};
-    info.scan.type = io::VoxelType::Float32;
-    io::validateScanInfo(path, info.scan);
-    auto moved = openvdb::FloatGrid::create(fgrid->background());
-    auto acc = moved->getAccessor();
-    double lo = INFINITY, hi = -INFINITY;
-    const auto src = fgrid->getConstAccessor();
-    // The cache key hashes the voxels slice by slice, X fastest, as for a float32 raw file of
-    // these dims: the same voxels give the same key whatever the file, edited ones another.
-    ContentHash hash(info.scan, IngestOptions{});
-    std::vector<float> slice(static_cast<std::size_t>(info.scan.sliceVoxels()));
-    for (int z = box.min().z(); z <= box.max().z(); ++z) {
-      std::size_t n = 0;
-      for (int y = box.min().y(); y <= box.max().y(); ++y)
-        for (int x = box.min().x(); x <= box.max().x(); ++x) {
-          const float v = src.getValue(openvdb::Coord(x, y, z));
-          if (!std::isfinite(v)) throw io::InputError(path, "NaN or Inf at index (" + std::to_string(x) + ", " +
-                                                                std::to_string(y) + ", " + std::to_string(z) + ")");
-          lo = std::min<double>(lo, v);
-          hi = std::max<double>(hi, v);
-          slice[n++] = v;
-          if (v != fgrid->background()) acc.setValue(openvdb::Coord(x, y, z) - box.min(), v);
-        }
-      hash.update(slice.data(), slice.size() * sizeof(float));
-    }
-    moved->tree().prune();
-    auto xform = fgrid->transform().copy();
-    xform->preTranslate(openvdb::Vec3d(box.min().x(), box.min().y(), box.min().z()));
-    moved->setTransform(xform);
-    const openvdb::Vec3d o = moved->indexToWorld(openvdb::Vec3d(0, 0, 0));
-    info.scan.origin = {o[0], o[1], o[2]};
-    info.minValue = lo;
-    info.maxValue = hi;
-    info.contentHash = hash.digest();
-    impl->grid = moved;
+    const auto fgrid = openvdb::gridPtrCast<openvdb::FloatGrid>(grid);
+    if (!fgrid)
+      throw io::InputError(path, "the " + grid->type() + " \"" + grid->getName() + "\" has no ctvdb_dims metadata");
+    impl->grid = foreignGridAsScan(*fgrid, path, info);
   }
   io::validateScanInfo(path, info.scan);
   return Volume(impl);
