@@ -64,28 +64,28 @@ std::string MaterialLevels::describe() const {
   return s + buf;
 }
 
-MaterialLevels findMaterialLevels(const Histograms& hist) {
-  const auto& h = hist.density;
-  const int n = static_cast<int>(h.size());
-  const double width = (hist.valueMax - hist.valueMin) / n;
-  auto valueOf = [&](double bin) { return hist.valueMin + (bin + 0.5) * width; };
-  const double total = std::accumulate(h.begin(), h.end(), 0.0);
-  const std::vector<double> s = smoothed(h, 1.5);
+namespace {
 
-  // Local maxima, then keep those that hold enough voxels and are separated by a real valley.
+// The counts within 8 bins of bin c.
+double massAround(const std::vector<std::uint64_t>& h, int c) {
+  const int n = static_cast<int>(h.size());
+  double m = 0;
+  for (int k = std::max(0, c - 8); k <= std::min(n - 1, c + 8); ++k) m += static_cast<double>(h[k]);
+  return m;
+}
+
+// The local maxima of the smoothed counts s that hold enough voxels (0.2 % of `total` within 8
+// bins) and are separated by a real valley (below 0.6 of the lower peak; else the taller stays).
+std::vector<int> significantPeaks(const std::vector<std::uint64_t>& h, const std::vector<double>& s, double total) {
+  const int n = static_cast<int>(h.size());
   std::vector<int> candidates;
   for (int i = 0; i < n; ++i) {
     const double left = i > 0 ? s[i - 1] : -1, right = i + 1 < n ? s[i + 1] : -1;
     if (s[i] > left && s[i] >= right && s[i] > 0) candidates.push_back(i);
   }
-  auto massAround = [&](int c) {
-    double m = 0;
-    for (int k = std::max(0, c - 8); k <= std::min(n - 1, c + 8); ++k) m += h[k];
-    return m;
-  };
   std::vector<int> significant;
   for (int c : candidates) {
-    if (massAround(c) < 0.002 * total) continue;
+    if (massAround(h, c) < 0.002 * total) continue;
     if (!significant.empty()) {
       const int p = significant.back();
       const double valley = *std::min_element(s.begin() + p, s.begin() + c + 1);
@@ -96,29 +96,58 @@ MaterialLevels findMaterialLevels(const Histograms& hist) {
     }
     significant.push_back(c);
   }
-  // Air and the main material: the pair of peaks (a below m) with the largest
-  // sqrt(mass_a * mass_m) * (value_m - value_a), i.e. two big, well separated populations. Peaks
-  // below the air (padding outside the reconstruction circle) and bumps between the two (partial
-  // volume at surfaces) are not materials; peaks above the main material are denser materials.
+  return significant;
+}
+
+// Air and the main material: the pair of peaks (a below m) with the largest
+// sqrt(mass_a * mass_m) * (value_m - value_a), i.e. two big, well separated populations. Peaks
+// below the air (padding outside the reconstruction circle) and bumps between the two (partial
+// volume at surfaces) are not materials; peaks above the main material are denser materials.
+// Empty with fewer than two peaks.
+std::vector<int> materialPeaks(const std::vector<std::uint64_t>& h, const std::vector<int>& significant) {
   std::vector<int> peaks;
-  if (significant.size() >= 2) {
-    int air = 0, main = 1;
-    double best = -1;
-    for (int a = 0; a < static_cast<int>(significant.size()); ++a)
-      for (int m = a + 1; m < static_cast<int>(significant.size()); ++m) {
-        const double score =
-            std::sqrt(massAround(significant[a]) * massAround(significant[m])) * (significant[m] - significant[a]);
-        if (score > best) {
-          best = score;
-          air = a;
-          main = m;
-        }
+  if (significant.size() < 2) return peaks;
+  int air = 0, main = 1;
+  double best = -1;
+  for (int a = 0; a < static_cast<int>(significant.size()); ++a)
+    for (int m = a + 1; m < static_cast<int>(significant.size()); ++m) {
+      const double score =
+          std::sqrt(massAround(h, significant[a]) * massAround(h, significant[m])) * (significant[m] - significant[a]);
+      if (score > best) {
+        best = score;
+        air = a;
+        main = m;
       }
-    peaks.push_back(significant[air]);
-    for (int i = main; i < static_cast<int>(significant.size()); ++i) peaks.push_back(significant[i]);
-  }
+    }
+  peaks.push_back(significant[air]);
+  for (int i = main; i < static_cast<int>(significant.size()); ++i) peaks.push_back(significant[i]);
+  return peaks;
+}
+
+// The noise sigma from peak c's half width at half maximum (of the unsmoothed counts), bins of
+// `width`.
+double noiseSigmaOfPeak(const std::vector<std::uint64_t>& h, int c, double width) {
+  const int n = static_cast<int>(h.size());
+  const double half = 0.5 * static_cast<double>(h[c]);
+  int lo = c, hi = c;
+  while (lo > 0 && static_cast<double>(h[lo - 1]) > half) --lo;
+  while (hi + 1 < n && static_cast<double>(h[hi + 1]) > half) ++hi;
+  const double hwhm = std::max(0.5, 0.5 * (hi - lo + 1)) * width;
+  return hwhm / 1.1774;
+}
+
+}  // namespace
+
+MaterialLevels findMaterialLevels(const Histograms& hist) {
+  const auto& h = hist.density;
+  const int n = static_cast<int>(h.size());
+  const double width = (hist.valueMax - hist.valueMin) / n;
+  auto valueOf = [&](double bin) { return hist.valueMin + (bin + 0.5) * width; };
+  const double total = std::accumulate(h.begin(), h.end(), 0.0);
+  const std::vector<double> s = smoothed(h, 1.5);
+  std::vector<int> peaks = materialPeaks(h, significantPeaks(h, s, total));
   MaterialLevels levels;
-  if (peaks.size() < 2) {
+  if (peaks.size() < 2) {  // one population: Otsu's threshold, peaks midway either side
     const int t = otsu(s);
     levels.peaks = {valueOf(t / 2.0), valueOf((t + n) / 2.0)};
     levels.thresholds = {valueOf(t)};
@@ -131,14 +160,7 @@ MaterialLevels findMaterialLevels(const Histograms& hist) {
     }
   }
   levels.mainMaterial = 1;
-  // Noise from the main material peak's half width at half maximum (of the unsmoothed counts).
-  const int c = peaks[1];
-  const double half = 0.5 * static_cast<double>(h[c]);
-  int lo = c, hi = c;
-  while (lo > 0 && static_cast<double>(h[lo - 1]) > half) --lo;
-  while (hi + 1 < n && static_cast<double>(h[hi + 1]) > half) ++hi;
-  const double hwhm = std::max(0.5, 0.5 * (hi - lo + 1)) * width;
-  levels.noiseSigma = hwhm / 1.1774;
+  levels.noiseSigma = noiseSigmaOfPeak(h, peaks[1], width);
   return levels;
 }
 
