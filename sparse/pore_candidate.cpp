@@ -223,26 +223,21 @@ std::array<std::int64_t, 3> exposedFaces(const CandidateWindow& w, const std::ve
   return faces;
 }
 
-}  // namespace
+// The gas level: the seed's interior where it has one, else the mirror of the fallback about
+// the background at the seed (gasMirror), else the fallback.
+double gasLevelOf(const CandidateWindow& w, const std::vector<Voxel>& seed, double interior,
+                  const std::vector<double>& background, const CandidateLevels& levels) {
+  if (!std::isnan(interior)) return interior;
+  if (!std::isfinite(levels.gasMirror)) return levels.gasFallback;
+  RunningMean atSeed;
+  for (const auto& v : seed) atSeed.add(background[w.index(v[0], v[1], v[2])]);
+  return 2.0 * atSeed.mean() + levels.gasMirror;
+}
 
-CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Voxel>& seed, const CandidateLevels& levels) {
-  CandidateMeasure m;
-  if (seed.empty()) return m;
-  const std::vector<std::uint8_t> distSeed = chebyshevDistance(w, seed, kRingMax);
-  const double interior = interiorLevel(w, seed, distSeed);
-  m.hasInterior = !std::isnan(interior);
-  const RingFit fit = fitBackground(w, seed, distSeed, levels.materialFallback);
-  const std::vector<double>& background = fit.background;
-  m.gasLevel = m.hasInterior ? interior : levels.gasFallback;
-  if (!m.hasInterior && std::isfinite(levels.gasMirror)) {
-    RunningMean atSeed;
-    for (const auto& v : seed) atSeed.add(background[w.index(v[0], v[1], v[2])]);
-    m.gasLevel = 2.0 * atSeed.mean() + levels.gasMirror;
-  }
-  const LocalThreshold threshold{background, m.gasLevel, levels.isoFraction};
-  m.voxels = growBelow(w, seed, distSeed, threshold, levels.connectivity26);
-  if (m.voxels.empty()) return m;
-
+// The pore's mean density, background and local threshold over its voxels, and its deepest
+// voxel below the background; returns that depth (B - v).
+double measureLevels(const CandidateWindow& w, const std::vector<double>& background, const LocalThreshold& threshold,
+                     CandidateMeasure& m) {
   RunningMean density, level, local;
   double deepest = 0;
   for (const auto& v : m.voxels) {
@@ -255,28 +250,83 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
   m.densityMean = density.mean();
   m.materialLevel = level.mean();
   m.threshold = local.mean();
-  if (!(m.materialLevel > m.gasLevel)) return m;
-  m.present = true;
+  return deepest;
+}
+
+// The sample standard deviation of the pore's densities about m.densityMean.
+double densityStdOf(const CandidateWindow& w, const CandidateMeasure& m) {
+  if (m.voxels.size() < 2) return 0.0;
   double squares = 0;
   for (const auto& v : m.voxels) {
     const double d = w.values[w.index(v[0], v[1], v[2])] - m.densityMean;
     squares += d * d;
   }
-  m.densityStd = m.voxels.size() > 1 ? std::sqrt(squares / static_cast<double>(m.voxels.size() - 1)) : 0.0;
+  return std::sqrt(squares / static_cast<double>(m.voxels.size() - 1));
+}
 
-  const std::vector<std::uint8_t> distPore = chebyshevDistance(w, m.voxels, kShell);
-  m.exposedFaces = exposedFaces(w, distPore);
-  RunningMean deficit, shell, core;
+// The deficit (B - v) over the pore (core) and over the pore and its shell (deficit), its own
+// and material voxels only.
+struct PoreDeficit {
+  RunningMean deficit, core;
+};
+
+// Over the window: the deficit sums, the shell's background level, and whether a boundary voxel
+// lies within kShell of the pore (distPore: the Chebyshev distance to it).
+PoreDeficit measureDeficit(const CandidateWindow& w, const std::vector<double>& background,
+                           const std::vector<std::uint8_t>& distPore, CandidateMeasure& m) {
+  PoreDeficit d;
+  RunningMean shell;
   for (std::size_t i = 0; i < w.values.size(); ++i) {
     if (distPore[i] <= kShell && w.role[i] == VoxelRole::Boundary) m.nearBoundary = true;
     const bool counted = w.role[i] == VoxelRole::Own || w.role[i] == VoxelRole::Material;
     if (distPore[i] > kDeficitShell || !counted) continue;
-    deficit.add(background[i] - w.values[i]);
-    if (distPore[i] == 0) core.add(background[i] - w.values[i]);
+    d.deficit.add(background[i] - w.values[i]);
+    if (distPore[i] == 0) d.core.add(background[i] - w.values[i]);
     shell.add(background[i]);
   }
-  m.deficit = deficit.sum();
+  m.deficit = d.deficit.sum();
   m.shellLevel = shell.mean();
+  return d;
+}
+
+// Per window voxel, the gas fraction (B - v) / (B - G) clamped to [0, 1] over the pore and one
+// voxel around it (its own and material voxels where B > G), 0 elsewhere.
+std::vector<float> gasFractions(const CandidateWindow& w, const std::vector<double>& background,
+                                const std::vector<std::uint8_t>& distPore, double gasLevel) {
+  std::vector<float> f(w.values.size(), 0.0f);
+  for (std::size_t i = 0; i < w.values.size(); ++i) {
+    const bool counted = w.role[i] == VoxelRole::Own || w.role[i] == VoxelRole::Material;
+    // One voxel of shell holds the 0.5 surface; further out the fraction is mostly noise,
+    // which the clamp would turn into gas and the second moments into length.
+    if (distPore[i] > 1 || !counted || !(background[i] > gasLevel)) continue;
+    f[i] = static_cast<float>(std::clamp((background[i] - w.values[i]) / (background[i] - gasLevel), 0.0, 1.0));
+  }
+  return f;
+}
+
+}  // namespace
+
+CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Voxel>& seed, const CandidateLevels& levels) {
+  CandidateMeasure m;
+  if (seed.empty()) return m;
+  const std::vector<std::uint8_t> distSeed = chebyshevDistance(w, seed, kRingMax);
+  const double interior = interiorLevel(w, seed, distSeed);
+  m.hasInterior = !std::isnan(interior);
+  const RingFit fit = fitBackground(w, seed, distSeed, levels.materialFallback);
+  const std::vector<double>& background = fit.background;
+  m.gasLevel = gasLevelOf(w, seed, interior, background, levels);
+  const LocalThreshold threshold{background, m.gasLevel, levels.isoFraction};
+  m.voxels = growBelow(w, seed, distSeed, threshold, levels.connectivity26);
+  if (m.voxels.empty()) return m;
+
+  const double deepest = measureLevels(w, background, threshold, m);
+  if (!(m.materialLevel > m.gasLevel)) return m;
+  m.present = true;
+  m.densityStd = densityStdOf(w, m);
+
+  const std::vector<std::uint8_t> distPore = chebyshevDistance(w, m.voxels, kShell);
+  m.exposedFaces = exposedFaces(w, distPore);
+  const PoreDeficit d = measureDeficit(w, background, distPore, m);
   // The local noise: the scan's (its tile's) or, where the ring around the candidate is noisier
   // (streaks next to a denser material), the ring's spread about the fitted background.
   m.localSigma = std::max(levels.sigma, fit.sigma);
@@ -285,19 +335,10 @@ CandidateMeasure measureCandidate(const CandidateWindow& w, const std::vector<Vo
   auto zOf = [&](const RunningMean& summed) {
     return summed.sum() / (sigma * std::sqrt(static_cast<double>(summed.count()) * m.correlationVolume));
   };
-  m.significance = m.nearBoundary ? std::max(zOf(core), zOf(deficit)) : zOf(core);
+  m.significance = m.nearBoundary ? std::max(zOf(d.core), zOf(d.deficit)) : zOf(d.core);
   m.cnr = (m.materialLevel - m.densityMean) / sigma;
   m.depth = deepest / sigma;
-  if (m.significance >= levels.gasFractionFrom) {
-    m.gasFraction.assign(w.values.size(), 0.0f);
-    for (std::size_t i = 0; i < w.values.size(); ++i) {
-      const bool counted = w.role[i] == VoxelRole::Own || w.role[i] == VoxelRole::Material;
-      // One voxel of shell holds the 0.5 surface; further out the fraction is mostly noise,
-      // which the clamp would turn into gas and the second moments into length.
-      if (distPore[i] > 1 || !counted || !(background[i] > m.gasLevel)) continue;
-      m.gasFraction[i] = static_cast<float>(std::clamp((background[i] - w.values[i]) / (background[i] - m.gasLevel), 0.0, 1.0));
-    }
-  }
+  if (m.significance >= levels.gasFractionFrom) m.gasFraction = gasFractions(w, background, distPore, m.gasLevel);
   return m;
 }
 
