@@ -16,7 +16,6 @@
 namespace ctvdb::cli {
 namespace {
 
-
 struct LhArgs {
   std::string prefix;
   std::optional<double> threshold;
@@ -24,6 +23,57 @@ struct LhArgs {
   int maxSteps = 16;
   sparse::HistogramImageOptions image;
 };
+
+// The LH values computed, how long that took, and the files written ("PREFIX.vdb", or the
+// chunks' files).
+struct LhRun {
+  std::optional<sparse::LhVolume> lh;
+  double seconds = 0;
+  std::string written;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The whole scan in memory: PREFIX.vdb.
+LhRun lhInMemory(const sparse::ScanRequest& args, const LhArgs& lh, const sparse::LhOptions& o, const sparse::Volume& v,
+                 io::ProgressBar& progress) {
+  std::optional<sparse::ScanAnalysis> analysis;
+  if (!lh.threshold) analysis = sparse::analyzeScan(v, sparse::scanCache(args), &progress);
+  if (analysis && analysis->levelsStored > 0)
+    std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis->levelsStored);
+  LhRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  run.lh = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
+  run.seconds = secondsSince(t0);
+  run.written = lh.prefix + ".vdb";
+  sparse::writeLhVdb(*run.lh, v, run.written, &progress);
+  return run;
+}
+
+// Out of core: the histogram over all chunks, the LH values one .vdb per chunk, written while
+// the chunk is in memory (PREFIX_zFIRST-LAST.vdb, slices inclusive).
+LhRun lhOutOfCore(const sparse::ScanRequest& args, const LhArgs& lh, const sparse::LhOptions& o,
+                  sparse::OpenedScan& scan, io::ProgressBar& progress) {
+  const sparse::Volume& v = scan.chunks->header();
+  const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(args), &progress);
+  if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
+  LhRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t files = 0;
+  run.lh = sparse::computeLh(*scan.chunks, scan.plan, o, analysis.histograms, &progress,
+                             [&](const sparse::LhVolume& part, std::int64_t z0, std::int64_t z1) {
+                               char name[64];
+                               std::snprintf(name, sizeof(name), "_z%05lld-%05lld.vdb", static_cast<long long>(z0),
+                                             static_cast<long long>(z1 - 1));
+                               sparse::writeLhVdb(part, v, lh.prefix + name);
+                               ++files;
+                             });
+  run.seconds = secondsSince(t0);
+  run.written = std::to_string(files) + " files " + lh.prefix + "_z*.vdb";
+  return run;
+}
 
 }  // namespace
 
@@ -51,37 +101,10 @@ void addLhCommand(CLI::App& app) {
     sparse::OpenedScan scan = sparse::openScanWithin(*args, sparse::lhHaloLayers(o));
     const sparse::Volume& v = scan.chunks->header();
     io::ProgressBar progress(io::progressEnabled());
-    std::string written = lh->prefix + ".vdb";
-    double seconds = 0;
-    std::optional<sparse::LhVolume> result;
-    if (scan.plan.whole()) {
-      std::optional<sparse::ScanAnalysis> analysis;
-      if (!lh->threshold) analysis = sparse::analyzeScan(v, sparse::scanCache(*args), &progress);
-      if (analysis && analysis->levelsStored > 0)
-        std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis->levelsStored);
-      const auto t0 = std::chrono::steady_clock::now();
-      result = sparse::computeLh(v, o, &progress, analysis ? &analysis->histograms : nullptr);
-      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      sparse::writeLhVdb(*result, v, written, &progress);
-    } else {
-      // Out of core: the histogram over all chunks, the LH values one .vdb per chunk, written
-      // while the chunk is in memory (PREFIX_zFIRST-LAST.vdb, slices inclusive).
-      const sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(*args), &progress);
-      if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
-      const auto t0 = std::chrono::steady_clock::now();
-      std::size_t files = 0;
-      result = sparse::computeLh(*scan.chunks, scan.plan, o, analysis.histograms, &progress,
-                                 [&](const sparse::LhVolume& part, std::int64_t z0, std::int64_t z1) {
-                                   char name[64];
-                                   std::snprintf(name, sizeof(name), "_z%05lld-%05lld.vdb", static_cast<long long>(z0),
-                                                 static_cast<long long>(z1 - 1));
-                                   sparse::writeLhVdb(part, v, lh->prefix + name);
-                                   ++files;
-                                 });
-      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      written = std::to_string(files) + " files " + lh->prefix + "_z*.vdb";
-    }
-    const sparse::LhVolume& out = *result;
+    const LhRun run = scan.plan.whole() ? lhInMemory(*args, *lh, o, v, progress) : lhOutOfCore(*args, *lh, o, scan, progress);
+    const double seconds = run.seconds;
+    const std::string& written = run.written;
+    const sparse::LhVolume& out = *run.lh;
     io::writeFileAtomically(lh->prefix + "_hist.csv", sparse::histogram2dCsv(out.histogram()));
     io::writePng(lh->prefix + "_hist.png", sparse::histogramImage2D(out.histogram(), lh->image));
     std::fprintf(stderr,
