@@ -41,7 +41,12 @@ std::vector<TruthPore> readPhantomTruth(const std::string& path) {
   }
 }
 
-PoreValidation validatePores(const std::vector<TruthPore>& truth, const std::vector<Pore>& found) {
+namespace {
+
+// Greedy one-to-one matching, closest pairs first (ties by index): a found pore matches a true
+// one within max(2, its equivalent radius) voxels of its centre. Fills v.matchOfTruth and
+// v.matchOfFound (-1: unmatched).
+void matchPores(const std::vector<TruthPore>& truth, const std::vector<Pore>& found, PoreValidation& v) {
   struct Pair {
     double d;
     std::size_t t, f;
@@ -57,56 +62,68 @@ PoreValidation validatePores(const std::vector<TruthPore>& truth, const std::vec
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
     return a.d < b.d || (a.d == b.d && (a.t < b.t || (a.t == b.t && a.f < b.f)));
   });
-  std::vector<int> matchOfTruth(truth.size(), -1), matchOfFound(found.size(), -1);
+  v.matchOfTruth.assign(truth.size(), -1);
+  v.matchOfFound.assign(found.size(), -1);
   for (const auto& p : pairs)
-    if (matchOfTruth[p.t] < 0 && matchOfFound[p.f] < 0) {
-      matchOfTruth[p.t] = static_cast<int>(p.f);
-      matchOfFound[p.f] = static_cast<int>(p.t);
+    if (v.matchOfTruth[p.t] < 0 && v.matchOfFound[p.f] < 0) {
+      v.matchOfTruth[p.t] = static_cast<int>(p.f);
+      v.matchOfFound[p.f] = static_cast<int>(p.t);
     }
+}
 
-  PoreValidation v;
+// The size classes by equivalent radius (< 1.5, 1.5 - 3, 3 - 5, >= 5) and >= 1.5 (all).
+void addSizeClasses(PoreValidation& v) {
   const double edges[] = {0.0, 1.5, 3.0, 5.0, 1e30};
   const char* labels[] = {"< 1.5", "1.5 - 3", "3 - 5", ">= 5"};
   for (int c = 0; c < 4; ++c) v.classes.push_back({labels[c], edges[c], edges[c + 1]});
   v.atLeast1_5 = {">= 1.5 (all)", 1.5, 1e30};
-  auto classes = [&](double r) {
-    std::vector<SizeClassScore*> out;
-    for (auto& c : v.classes)
-      if (r >= c.radiusMin && r < c.radiusMax) out.push_back(&c);
-    if (r >= 1.5) out.push_back(&v.atLeast1_5);
-    return out;
-  };
-  std::vector<std::vector<double>> errors(5);
-  auto classIndex = [&](const SizeClassScore* c) { return c == &v.atLeast1_5 ? 4 : static_cast<int>(c - v.classes.data()); };
+}
+
+// The classes a radius r counts in.
+std::vector<SizeClassScore*> classesOf(PoreValidation& v, double r) {
+  std::vector<SizeClassScore*> out;
+  for (auto& c : v.classes)
+    if (r >= c.radiusMin && r < c.radiusMax) out.push_back(&c);
+  if (r >= 1.5) out.push_back(&v.atLeast1_5);
+  return out;
+}
+
+// The mean and the median of a class's relative volume errors e.
+void finishVolumeErrors(SizeClassScore& c, std::vector<double>& e) {
+  if (c.matchedTruth) c.meanAbsVolumeError /= c.matchedTruth;
+  if (e.empty()) return;
+  std::sort(e.begin(), e.end());
+  c.medianAbsVolumeError = e.size() % 2 ? e[e.size() / 2] : 0.5 * (e[e.size() / 2 - 1] + e[e.size() / 2]);
+}
+
+}  // namespace
+
+PoreValidation validatePores(const std::vector<TruthPore>& truth, const std::vector<Pore>& found) {
+  PoreValidation v;
+  matchPores(truth, found, v);
+  addSizeClasses(v);
+  const std::vector<SizeClassScore*> all{&v.classes[0], &v.classes[1], &v.classes[2], &v.classes[3], &v.atLeast1_5};
+  std::map<const SizeClassScore*, std::vector<double>> errors;
   for (std::size_t t = 0; t < truth.size(); ++t) {
-    for (SizeClassScore* c : classes(truth[t].equivalentRadius())) {
+    for (SizeClassScore* c : classesOf(v, truth[t].equivalentRadius())) {
       c->truth++;
-      if (matchOfTruth[t] >= 0) {
-        c->matchedTruth++;
-        const double e = std::abs(found[matchOfTruth[t]].volumeVoxels - truth[t].volumeVoxels) / truth[t].volumeVoxels;
-        c->meanAbsVolumeError += e;
-        errors[classIndex(c)].push_back(e);
-      }
+      if (v.matchOfTruth[t] < 0) continue;
+      c->matchedTruth++;
+      const double e = std::abs(found[v.matchOfTruth[t]].volumeVoxels - truth[t].volumeVoxels) / truth[t].volumeVoxels;
+      c->meanAbsVolumeError += e;
+      errors[c].push_back(e);
     }
   }
   for (std::size_t f = 0; f < found.size(); ++f) {
     // A matched pore counts in its truth's class; an unmatched one in the class of its own size.
-    const double r = matchOfFound[f] >= 0 ? truth[matchOfFound[f]].equivalentRadius()
-                                          : std::cbrt(3.0 * found[f].volumeVoxels / (4.0 * M_PI));
-    for (SizeClassScore* c : classes(r)) {
+    const double r = v.matchOfFound[f] >= 0 ? truth[v.matchOfFound[f]].equivalentRadius()
+                                            : std::cbrt(3.0 * found[f].volumeVoxels / (4.0 * M_PI));
+    for (SizeClassScore* c : classesOf(v, r)) {
       c->found++;
-      if (matchOfFound[f] >= 0) c->matchedFound++;
+      if (v.matchOfFound[f] >= 0) c->matchedFound++;
     }
   }
-  for (auto* c : {&v.classes[0], &v.classes[1], &v.classes[2], &v.classes[3], &v.atLeast1_5}) {
-    if (c->matchedTruth) c->meanAbsVolumeError /= c->matchedTruth;
-    auto& e = errors[classIndex(c)];
-    if (e.empty()) continue;
-    std::sort(e.begin(), e.end());
-    c->medianAbsVolumeError = e.size() % 2 ? e[e.size() / 2] : 0.5 * (e[e.size() / 2 - 1] + e[e.size() / 2]);
-  }
-  v.matchOfTruth = std::move(matchOfTruth);
-  v.matchOfFound = std::move(matchOfFound);
+  for (SizeClassScore* c : all) finishVolumeErrors(*c, errors[c]);
   return v;
 }
 
