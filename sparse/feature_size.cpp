@@ -317,6 +317,74 @@ void faceTowards(const std::array<int, 3>& D, const int (&e)[3], int (&lo)[3], i
   }
 }
 
+// Unites the regions of neighbouring voxels of one material class in blocks b and nb; a repeat
+// of the last pair of nodes is skipped.
+class PairJoiner {
+ public:
+  PairJoiner(const std::vector<BlockRegions>& blocks, const FeatureSize& fs, UnionFind& uf, std::int64_t b, std::int64_t nb)
+      : blocks_(blocks), fs_(fs), uf_(uf), b_(b), nb_(nb) {}
+  // Voxel o of b and voxel qo of nb, neighbours.
+  void operator()(int o, int qo) {
+    if (classAt(b_, o) != classAt(nb_, qo)) return;
+    const std::uint32_t na = nodeOf(b_, o), nq = nodeOf(nb_, qo);
+    if (na == lastA_ && nq == lastB_) return;
+    lastA_ = na;
+    lastB_ = nq;
+    uf_.unite(na, nq);
+  }
+
+ private:
+  std::uint32_t nodeOf(std::int64_t b, int o) const {
+    return fs_.nodeOffset_[b] + (blocks_[b].local ? blocks_[b].local[o] : 0u);
+  }
+  std::uint8_t classAt(std::int64_t b, int o) const {
+    return blocks_[b].region(blocks_[b].local ? static_cast<int>(blocks_[b].local[o]) : 0).materialClass;
+  }
+  const std::vector<BlockRegions>& blocks_;
+  const FeatureSize& fs_;
+  UnionFind& uf_;
+  std::int64_t b_, nb_;
+  std::uint32_t lastA_ = ~0u, lastB_ = ~0u;
+};
+
+// 6-connected, D a face: each voxel of b's face [lo, hi] meets one voxel of the neighbour's.
+void joinAcrossFace(PairJoiner& join, const std::array<int, 3>& D, const int (&lo)[3], const int (&hi)[3]) {
+  const int axis = D[0] != 0 ? 0 : (D[1] != 0 ? 1 : 2);
+  for (int x = lo[0]; x <= hi[0]; ++x)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        int q[3] = {x, y, z};
+        q[axis] = 0;
+        join(leafOffset(x, y, z), leafOffset(q[0], q[1], q[2]));
+      }
+}
+
+// 26-connected: every voxel of b's face, edge or corner [lo, hi] towards neighbour n = b + D, and
+// each of its neighbours (offsets) that lands in n inside the scan.
+void joinAcrossOffsets(PairJoiner& join, const std::vector<std::array<int, 3>>& offsets, const std::array<int, 3>& D,
+                       const std::int64_t (&n)[3], const std::array<std::int64_t, 3>& dims, const int (&lo)[3],
+                       const int (&hi)[3]) {
+  for (int x = lo[0]; x <= hi[0]; ++x)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        const int o = leafOffset(x, y, z);
+        for (const auto& d : offsets) {
+          const int q[3] = {x + d[0], y + d[1], z + d[2]};
+          bool same = true;  // does q land in block n (and not in b or another block)?
+          int local[3];
+          for (int a = 0; a < 3; ++a) {
+            const int blockStep = q[a] < 0 ? -1 : (q[a] >= kLeafDim ? 1 : 0);
+            if (blockStep != D[a]) same = false;
+            local[a] = inBlock(q[a]);
+          }
+          if (!same) continue;
+          const std::int64_t g[3] = {n[0] * kLeafDim + local[0], n[1] * kLeafDim + local[1], n[2] * kLeafDim + local[2]};
+          if (g[0] >= dims[0] || g[1] >= dims[1] || g[2] >= dims[2]) continue;
+          join(o, leafOffset(local[0], local[1], local[2]));
+        }
+      }
+}
+
 // Phase B: joins regions across block faces (and edges and corners when 26-connected), chunk
 // faces included. Needs no voxels: only the blocks' regions and local labels.
 void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegions>& blocks, const FeatureSize& fs,
@@ -327,10 +395,6 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
   // Across blocks every offset is needed: a pair of voxels in blocks b and b + D (D forward) may be
   // a backward offset apart, e.g. (-1, +1, 0) between b and b + (0, 1, 0).
   const auto allOffsets = neighbourOffsets(connectivity26, false);
-  auto nodeOf = [&](std::int64_t b, int o) { return fs.nodeOffset_[b] + (blocks[b].local ? blocks[b].local[o] : 0u); };
-  auto classAt = [&](std::int64_t b, int o) {
-    return blocks[b].region(blocks[b].local ? static_cast<int>(blocks[b].local[o]) : 0).materialClass;
-  };
   const std::int64_t nBlocks = static_cast<std::int64_t>(blocks.size());
   cancellableFor<std::int64_t>(0, nBlocks, 64, progress, [&](const auto& r) {
     for (std::int64_t b = r.begin(); b != r.end(); ++b) {
@@ -347,45 +411,9 @@ void joinAcrossBlocks(const BlockGeometry& geometry, const std::vector<BlockRegi
         }
         int lo[3], hi[3];
         faceTowards(D, e, lo, hi);
-        std::uint32_t lastA = ~0u, lastB = ~0u;
-        auto join = [&](int o, int qo) {  // voxel o of b and voxel qo of block n, neighbours
-          if (classAt(b, o) != classAt(nbIndex, qo)) return;
-          const std::uint32_t na = nodeOf(b, o), nq = nodeOf(nbIndex, qo);
-          if (na == lastA && nq == lastB) return;
-          lastA = na;
-          lastB = nq;
-          uf.unite(na, nq);
-        };
-        if (!connectivity26) {  // D is a face: each voxel of b's face meets one of n's, across it
-          const int axis = D[0] != 0 ? 0 : (D[1] != 0 ? 1 : 2);
-          for (int x = lo[0]; x <= hi[0]; ++x)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-              for (int z = lo[2]; z <= hi[2]; ++z) {
-                int q[3] = {x, y, z};
-                q[axis] = 0;
-                join(leafOffset(x, y, z), leafOffset(q[0], q[1], q[2]));
-              }
-          continue;
-        }
-        for (int x = lo[0]; x <= hi[0]; ++x)
-          for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int z = lo[2]; z <= hi[2]; ++z) {
-              const int o = leafOffset(x, y, z);
-              for (const auto& d : allOffsets) {
-                const int q[3] = {x + d[0], y + d[1], z + d[2]};
-                bool same = true;  // does q land in block n (and not in b or another block)?
-                int local[3];
-                for (int a = 0; a < 3; ++a) {
-                  const int blockStep = q[a] < 0 ? -1 : (q[a] >= kLeafDim ? 1 : 0);
-                  if (blockStep != D[a]) same = false;
-                  local[a] = inBlock(q[a]);
-                }
-                if (!same) continue;
-                const std::int64_t g[3] = {n[0] * kLeafDim + local[0], n[1] * kLeafDim + local[1], n[2] * kLeafDim + local[2]};
-                if (g[0] >= dims[0] || g[1] >= dims[1] || g[2] >= dims[2]) continue;
-                join(o, leafOffset(local[0], local[1], local[2]));
-              }
-            }
+        PairJoiner join(blocks, fs, uf, b, nbIndex);
+        if (connectivity26) joinAcrossOffsets(join, allOffsets, D, n, dims, lo, hi);
+        else joinAcrossFace(join, D, lo, hi);
       }
     }
   });
