@@ -39,6 +39,34 @@ void writeLabels(const io::ScanInfo& scan, const std::vector<sparse::Pore>& pore
   io::writeLabelImage(path, scan, std::move(labels), progress);
 }
 
+// The settings derived from the histograms, with the command line's overrides; says both.
+sparse::PoreSettings poreSettings(const PoreArgs& a, const sparse::Histograms& histograms, std::int64_t voxels) {
+  sparse::PoreSettings s = sparse::derivePoreSettings(histograms, voxels);
+  std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
+  if (a.threshold) sparse::setPoreThreshold(s, *a.threshold);
+  if (a.minVoxels) s.features.minSize = *a.minVoxels;
+  if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
+  else s.features.maxSize = std::max(s.features.maxSize, s.features.minSize);  // a given minimum raises the derived maximum
+  s.features.connectivity26 = a.connectivity == 26;
+  s.features.histogram = !a.histogram.empty();  // the density x feature-size histogram only when asked for
+  s.minSignificance = a.minSignificance;
+  std::fprintf(stderr, "using: pore threshold %.6g for the candidates, judged at local ISO %.0f %%, the surface at local ISO %.0f %%, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
+               s.features.thresholds[0], 100.0 * s.pores.detectionIsoFraction, 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
+               static_cast<long long>(s.features.maxSize), a.connectivity);
+  return s;
+}
+
+// The closing lines: the pores, their volume, the porosity, and each region's.
+void printPoreSummary(const sparse::PoreSummary& summary, std::size_t poreCount, double volumeSum, const std::string& units,
+                      double seconds) {
+  const char* u = units.c_str();
+  std::fprintf(stderr, "%zu pores, total pore volume %.6g %s^3, porosity %.4g %% of the part (%.6g %s^3), %.2f s\n",
+               poreCount, volumeSum, u, summary.part.porosityPercent, summary.part.partVolume, u, seconds);
+  for (const auto& r : summary.regions)
+    std::fprintf(stderr, "  region %s: %d pores, porosity %.4g %% of %.6g %s^3, largest %.4g %s\n", r.name.c_str(),
+                 r.poreCount, r.porosityPercent, r.partVolume, u, r.largestDiameter, u);
+}
+
 void runPores(const PoreArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool timing = std::getenv("CTVDB_TIMING") != nullptr;
@@ -55,18 +83,7 @@ void runPores(const PoreArgs& a) {
   sparse::ScanAnalysis analysis = sparse::analyzeScan(*scan.chunks, scan.plan, sparse::scanCache(a.scan), &progress);
   lap("open and analyse (ingest, statistics, histograms)");
   if (analysis.levelsStored > 0) std::fprintf(stderr, "stored %d levels of detail in the cache\n", analysis.levelsStored);
-  sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, volume.scan().voxelCount());
-  std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
-  if (a.threshold) sparse::setPoreThreshold(s, *a.threshold);
-  if (a.minVoxels) s.features.minSize = *a.minVoxels;
-  if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
-  else s.features.maxSize = std::max(s.features.maxSize, s.features.minSize);  // a given minimum raises the derived maximum
-  s.features.connectivity26 = a.connectivity == 26;
-  s.features.histogram = !a.histogram.empty();  // the density x feature-size histogram only when asked for
-  s.minSignificance = a.minSignificance;
-  std::fprintf(stderr, "using: pore threshold %.6g for the candidates, judged at local ISO %.0f %%, the surface at local ISO %.0f %%, min pore voxels %lld, max pore voxels %lld, %d-connected\n",
-               s.features.thresholds[0], 100.0 * s.pores.detectionIsoFraction, 100.0 * s.pores.isoFraction, static_cast<long long>(s.features.minSize),
-               static_cast<long long>(s.features.maxSize), a.connectivity);
+  const sparse::PoreSettings s = poreSettings(a, analysis.histograms, volume.scan().voxelCount());
   sparse::PoreSearch search = sparse::searchPores(*scan.chunks, scan.plan, analysis.stats, s, &progress);
   lap("search");
   scan.chunks->releaseVoxels();  // the exports need the pores and labels, not the scan's tree
@@ -94,12 +111,7 @@ void runPores(const PoreArgs& a) {
   if (!a.vdb.empty()) sparse::writePoresVdb(volume, fs, std::move(search.pores), search.settings, a.vdb, &progress);
   lap("vdb");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const char* units = volume.scan().units.c_str();
-  std::fprintf(stderr, "%zu pores, total pore volume %.6g %s^3, porosity %.4g %% of the part (%.6g %s^3), %.2f s\n",
-               poreCount, volumeSum, units, summary.part.porosityPercent, summary.part.partVolume, units, seconds);
-  for (const auto& r : summary.regions)
-    std::fprintf(stderr, "  region %s: %d pores, porosity %.4g %% of %.6g %s^3, largest %.4g %s\n", r.name.c_str(),
-                 r.poreCount, r.porosityPercent, r.partVolume, units, r.largestDiameter, units);
+  printPoreSummary(summary, poreCount, volumeSum, volume.scan().units, seconds);
 }
 
 }  // namespace
