@@ -102,8 +102,6 @@ void addLhCommand(CLI::App& app) {
     const sparse::Volume& v = scan.chunks->header();
     io::ProgressBar progress(io::progressEnabled());
     const LhRun run = scan.plan.whole() ? lhInMemory(*args, *lh, o, v, progress) : lhOutOfCore(*args, *lh, o, scan, progress);
-    const double seconds = run.seconds;
-    const std::string& written = run.written;
     const sparse::LhVolume& out = *run.lh;
     io::writeFileAtomically(lh->prefix + "_hist.csv", sparse::histogram2dCsv(out.histogram()));
     io::writePng(lh->prefix + "_hist.png", sparse::histogramImage2D(out.histogram(), lh->image));
@@ -112,8 +110,8 @@ void addLhCommand(CLI::App& app) {
                  "%.3f s (%.1f M voxels/s)\nwrote %s, %s_hist.csv, %s_hist.png\n",
                  out.threshold(), lh->threshold ? "" : " (derived)", out.stepSize(), out.maxSteps(),
                  static_cast<long long>(out.tracedVoxels()), static_cast<long long>(v.scan().voxelCount()),
-                 static_cast<long long>(out.limitedTraces()), seconds,
-                 static_cast<double>(v.scan().voxelCount()) / seconds / 1e6, written.c_str(), lh->prefix.c_str(),
+                 static_cast<long long>(out.limitedTraces()), run.seconds,
+                 static_cast<double>(v.scan().voxelCount()) / run.seconds / 1e6, run.written.c_str(), lh->prefix.c_str(),
                  lh->prefix.c_str());
   });
 }
