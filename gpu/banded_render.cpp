@@ -14,7 +14,7 @@ constexpr double kProbeFraction = 8.0;
 }  // namespace
 
 std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderParams& params, double bandMs,
-                                   BandCost& cost, const std::function<bool()>& stop, DrawLock* drawLock) {
+                                   BandCost& cost, const std::function<bool(int percent)>& stop, DrawLock* drawLock) {
   const int width = std::max(1, params.width), height = std::max(1, params.height);
   double worst = std::max(cost.msPerPixel, 1e-7), seen = 0.0;
   std::optional<Image> image;
@@ -38,11 +38,24 @@ std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderP
     seen = std::max(seen, ms / (double(rows) * width));
     worst = std::max(worst, seen);
     y += rows;
-    if (y < height && stop && stop()) break;
+    if (y < height && stop && stop(io::percentOf(y, height))) break;
   }
   glDisable(GL_SCISSOR_TEST);
   if (seen > 0) cost.msPerPixel = seen;
   return image;
+}
+
+Image renderInterruptible(GlRaycaster& raycaster, const render::RenderParams& params, io::Interrupter* interrupter,
+                          double bandMs) {
+  if (!interrupter) return raycaster.render(params);
+  interrupter->start("Rendering");
+  BandCost cost;
+  std::optional<Image> image = renderInBands(raycaster, params, bandMs, cost,
+                                             [&](int percent) { return interrupter->wasInterrupted(percent); });
+  if (!image) throw io::Cancelled();
+  interrupter->wasInterrupted(100);
+  interrupter->end();
+  return std::move(*image);
 }
 
 }  // namespace ctvdb::gpu

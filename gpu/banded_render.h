@@ -17,6 +17,7 @@
 
 #include "gpu/draw_lock.h"
 #include "gpu/gl_raycaster.h"
+#include "io/progress.h"
 
 namespace ctvdb::gpu {
 
@@ -25,11 +26,19 @@ struct BandCost {
   bool probe = true;         // the first band an eighth of the budget (a prior of the same kind of frame: false)
 };
 
-// Returns the image, or nothing when `stop` returned true between two bands. `drawLock`, when
-// given, is held for each band (drawn and finished) and released between them, when `stop` is
-// asked (gpu/draw_lock.h).
+// Returns the image, or nothing when `stop` returned true between two bands; stop(percent) is
+// told the percent of the rows drawn so far (below 100). `drawLock`, when given, is held for each
+// band (drawn and finished) and released between them, when `stop` is asked (gpu/draw_lock.h).
 std::optional<Image> renderInBands(GlRaycaster& raycaster, const render::RenderParams& params, double bandMs,
-                                   BandCost& cost, const std::function<bool()>& stop = {},
+                                   BandCost& cost, const std::function<bool(int percent)>& stop = {},
                                    DrawLock* drawLock = nullptr);
+
+// A frame that `interrupter` can stop (the batch and Python renders: Ctrl-C within a band, not
+// after the whole frame): drawn in bands of about `bandMs`, the interrupter told the rows' percent
+// between them (stage "Rendering"); throws io::Cancelled when it asks to stop. Without an
+// interrupter, one GlRaycaster::render. The same image either way.
+constexpr double kInterruptibleBandMs = 50.0;
+Image renderInterruptible(GlRaycaster& raycaster, const render::RenderParams& params, io::Interrupter* interrupter,
+                          double bandMs = kInterruptibleBandMs);
 
 }  // namespace ctvdb::gpu

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "gpu/aux_volumes.h"
+#include "gpu/banded_render.h"
 #include "gpu/egl_context.h"
 #include "gpu/gl_raycaster.h"
 #include "native_pores.h"
@@ -106,7 +107,7 @@ gpu::Image renderFrame(NativeScan& scan, const FrameArgs& a, io::Interrupter* pr
   if (gm2d || lh || fs) gl.setTransferFunction2D(tf2d);
   if (lh) gl.setLhVolume(sparse::computeLh(v, sparse::LhOptions{}, progress, &analysis.histograms));
   if (fs) gl.setFeatureSize(sizeBinsFor(a, v, analysis, progress));
-  return gl.render(p);
+  return gpu::renderInterruptible(gl, p, progress);  // Ctrl-C stops it within a band
 }
 
 py::array_t<std::uint8_t> render(const std::shared_ptr<NativeScan>& scan, const std::string& mode,

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "io/phantom.h"
 #include "sparse/ingest.h"
 #include "sparse/leaf_stats.h"
@@ -45,7 +48,7 @@ TEST_F(BandedRender, TheBandsMakeTheSameImageAsOneRender) {
   for (double bandMs : {0.001, 5.0, 1e6}) {  // one row a band ... the whole frame in one
     gpu::BandCost cost;
     int bands = 0;
-    const auto banded = gpu::renderInBands(gl, frame(35), bandMs, cost, [&] { return ++bands, false; });
+    const auto banded = gpu::renderInBands(gl, frame(35), bandMs, cost, [&](int) { return ++bands, false; });
     ASSERT_TRUE(banded.has_value());
     EXPECT_EQ(banded->width, whole.width);
     EXPECT_EQ(banded->height, whole.height);
@@ -60,10 +63,48 @@ TEST_F(BandedRender, TheBandsMakeTheSameImageAsOneRender) {
   }
   int bands = 0;
   gpu::BandCost cost;
-  EXPECT_FALSE(gpu::renderInBands(gl, frame(35), 0.001, cost, [&] { return ++bands == 3; }).has_value());
+  EXPECT_FALSE(gpu::renderInBands(gl, frame(35), 0.001, cost, [&](int) { return ++bands == 3; }).has_value());
   EXPECT_EQ(bands, 3);
   // A plain render afterwards is whole (the scissor test is off again).
   EXPECT_TRUE(gl.render(frame(35)).rgba == whole.rgba);
+}
+
+// Records what a render tells its interrupter; asks to stop at the call numbered `stopAt`.
+struct RecordingInterrupter : io::Interrupter {
+  explicit RecordingInterrupter(int stopAtCall = -1) : stopAt(stopAtCall) {}
+  void start(const char* name) override { stages.push_back(name); }
+  void end() override { ++ended; }
+  bool wasInterrupted(int percent) override {
+    percents.push_back(percent);
+    return static_cast<int>(percents.size()) == stopAt;
+  }
+  int stopAt;
+  std::vector<std::string> stages;
+  std::vector<int> percents;
+  int ended = 0;
+};
+
+TEST_F(BandedRender, AnInterrupterSeesTheRowsPercentAndCanStopTheFrame) {
+  const sparse::Volume volume = phantom();
+  gpu::GlRaycaster gl(volume, sparse::computeLeafStats(volume));
+  gl.setTransferFunction(io::transferFunctionPreset("part"));
+  const gpu::Image whole = gl.render(frame(35));
+  EXPECT_TRUE(gpu::renderInterruptible(gl, frame(35), nullptr).rgba == whole.rgba);
+
+  RecordingInterrupter watched;
+  EXPECT_TRUE(gpu::renderInterruptible(gl, frame(35), &watched, 0.001).rgba == whole.rgba);  // a row a band
+  EXPECT_EQ(watched.stages, std::vector<std::string>{"Rendering"});
+  EXPECT_EQ(watched.ended, 1);
+  ASSERT_EQ(static_cast<int>(watched.percents.size()), frame(35).height);  // between the 83 bands, then 100
+  for (std::size_t i = 1; i < watched.percents.size(); ++i) EXPECT_LE(watched.percents[i - 1], watched.percents[i]);
+  EXPECT_EQ(watched.percents.front(), 1);  // one row of 83
+  EXPECT_EQ(watched.percents.back(), 100);
+
+  RecordingInterrupter stopping(3);
+  EXPECT_THROW(gpu::renderInterruptible(gl, frame(35), &stopping, 0.001), io::Cancelled);
+  EXPECT_EQ(stopping.percents.size(), 3u);  // stopped at once
+  EXPECT_EQ(stopping.ended, 0);
+  EXPECT_TRUE(gl.render(frame(35)).rgba == whole.rgba);  // the scissor test is off again
 }
 
 }  // namespace

@@ -280,27 +280,41 @@ class CancelTest(TempDirTest):
         pores = ctvdb.find_pores(scan)  # the scan is still usable
         self.assertGreater(len(pores), 0)
 
-    def test_ctrl_c_cancels_and_leaves_nothing_half_written(self):
+    def test_ctrl_c_cancels_a_long_call_and_the_script_goes_no_further(self):
+        # A render of about a second on two cores is stopped: a thread of the child presses Ctrl-C
+        # (SIGINT to its own process) 0.1 s after the render's first progress report, while the
+        # main thread waits in the native call without the GIL. The KeyboardInterrupt must come
+        # from inside the call, the call must end long before the same render run to its end (the
+        # two timed side by side in the child), and the script's next line must never run.
         out = os.path.join(self.tmp, "cancelled")
         os.makedirs(out)
         script = (
-            "import ctvdb, sys\n"
+            "import ctvdb, os, signal, threading, time\n"
             f"scan = ctvdb.open({self.path!r}, no_cache=True)\n"
-            "def progress(stage, percent):\n"
-            "    print('working', stage, percent, flush=True)\n"
-            "pores = ctvdb.find_pores(scan, progress=progress)\n"
-            f"pores.to_vdb({os.path.join(out, 'pores.vdb')!r})\n"
+            "frame = dict(mode='dvr-shaded', size=(2048, 2048), step=0.25)\n"
+            "t0 = time.perf_counter()\n"
+            "ctvdb.render(scan, **frame)\n"
+            "whole = time.perf_counter() - t0\n"
+            "started = threading.Event()\n"
+            "def ctrl_c():\n"
+            "    started.wait()\n"
+            "    time.sleep(0.1)\n"
+            "    os.kill(os.getpid(), signal.SIGINT)\n"
+            "threading.Thread(target=ctrl_c, daemon=True).start()\n"
+            "t0 = time.perf_counter()\n"
+            "try:\n"
+            "    ctvdb.render(scan, **frame, progress=lambda stage, percent: started.set())\n"
+            "finally:\n"
+            "    print(f'whole {whole:.3f} cancelled {time.perf_counter() - t0:.3f}', flush=True)\n"
             f"open({os.path.join(out, 'finished')!r}, 'w').close()\n")
-        p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                             env=dict(os.environ, CTVDB_QUIET="1"))
-        self.assertTrue(p.stdout.readline().startswith("working"))
-        p.send_signal(signal.SIGINT)
-        _, err = p.communicate(timeout=120)
+        p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
+                           env=dict(os.environ, CTVDB_QUIET="1"))
         self.assertNotEqual(p.returncode, 0)
-        self.assertIn("KeyboardInterrupt", err)
-        self.assertIn("_ctvdb.find_pores(", err)  # raised inside the native call: cancelled, not finished
+        self.assertIn("KeyboardInterrupt", p.stderr)
+        self.assertIn("_ctvdb.render(", p.stderr)  # raised inside the native call
+        whole, cancelled = (float(v) for v in re.fullmatch(r"whole (\S+) cancelled (\S+)\n", p.stdout).groups())
+        self.assertLess(cancelled, 0.5 * whole, p.stdout)  # stopped within a band, not after the frame
         self.assertEqual(os.listdir(out), [])
-
 
 if __name__ == "__main__":
     unittest.main()

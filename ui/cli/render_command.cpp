@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 
+#include "gpu/banded_render.h"
 #include "gpu/egl_context.h"
 #include "gpu/gl_raycaster.h"
 #include "gpu/reference_raycaster.h"
@@ -188,7 +189,8 @@ void reportGpuMemory(const gpu::GlRaycaster& gl, bool budgetGiven) {
 // clip box leave visible.
 gpu::Image renderGl(const sparse::Volume& v, const sparse::ScanAnalysis& analysis, const sparse::ScanCache& cache,
                     const RenderCommandArgs& a, const RenderChoice& c, const io::TransferFunction2D& tf2d, const AuxData& aux,
-                    const render::RenderParams& p, std::string* engine, std::int64_t* activeLeaves) {
+                    const render::RenderParams& p, io::Interrupter* progress, std::string* engine,
+                    std::int64_t* activeLeaves) {
   gpu::EglContext context;
   gpu::GlRaycaster gl(v, analysis.stats);
   if (a.atlasBudgetMb) gl.setAtlasBudget(static_cast<std::int64_t>(*a.atlasBudgetMb * 1048576.0));
@@ -199,7 +201,7 @@ gpu::Image renderGl(const sparse::Volume& v, const sparse::ScanAnalysis& analysi
   if (c.gm2d || c.lh || c.fs) gl.setTransferFunction2D(tf2d);
   if (c.lh) gl.setLhVolume(aux.lhPair);
   if (c.fs) gl.setFeatureSize(aux.sizeBins);
-  gpu::Image image = gl.render(p);
+  gpu::Image image = gpu::renderInterruptible(gl, p, progress);  // a bar on long frames
   *engine = context.description();
   *activeLeaves = gl.atlas().stats().activeLeaves;
   if (gl.atlas().levelsBuilt() > cachedLevels) {
@@ -267,7 +269,7 @@ void runRender(const CLI::App& cmd, const sparse::ScanRequest& scan, const rende
   std::string engine = "CPU reference";
   std::int64_t activeLeaves = -1;  // unknown for the reference: it samples every block
   if (a.reference) image = gpu::renderReference(v, c.tf, tf2d, analysis.stats.gradientMax, p, auxVolumes);
-  else image = renderGl(v, analysis, cache, a, c, tf2d, aux, p, &engine, &activeLeaves);
+  else image = renderGl(v, analysis, cache, a, c, tf2d, aux, p, &progress, &engine, &activeLeaves);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   io::writePng(a.out, toRgb(image));
   std::fprintf(stderr, "wrote %s (%dx%d, %s, iso %g, %.0f ms with setup, %s)\n", a.out.c_str(), p.width, p.height,

@@ -166,7 +166,7 @@ void RenderWorker::drawJob(const RenderScene& scene, const RenderRequest& reques
   const bool coarse = request.coarse;
   std::optional<gpu::Image> image =
       gpu::renderInBands(*raycaster_, request.params, coarse ? kCoarseBandMs : kBandMs, bandCost_[coarse ? 1 : 0],
-                         [&] { return !coarse && superseded(); }, turns_);
+                         [&](int) { return !coarse && superseded(); }, turns_);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (image) {
     publish(std::move(*image), request, ms);
