@@ -218,7 +218,7 @@ TEST(NeverHalfWritten, PoresKilledWhileWritingKeepsEarlierOutputs) {
   Snapshot before;
   before.take({vdb, csv, json});
   int killedWhileWriting = 0;
-  for (int attempt = 0; attempt < 3 && !killedWhileWriting; ++attempt) {
+  for (int attempt = 0; attempt < 10 && !killedWhileWriting; ++attempt) {  // the window is short: try again
     const pid_t pid = ::fork();
     if (pid == 0) {
       ::execl("/bin/sh", "sh", "-c", ("exec env CTVDB_QUIET=1 " + std::string(CTVDB_EXE) + " " + args + " 2>/dev/null").c_str(),
