@@ -281,7 +281,7 @@ class CancelTest(TempDirTest):
         self.assertGreater(len(pores), 0)
 
     def test_ctrl_c_cancels_a_long_call_and_the_script_goes_no_further(self):
-        # A render of about a second on two cores is stopped: a thread of the child presses Ctrl-C
+        # A render of over a second is stopped: a thread of the child presses Ctrl-C
         # (SIGINT to its own process) 0.1 s after the render's first progress report, while the
         # main thread waits in the native call without the GIL. The KeyboardInterrupt must come
         # from inside the call, the call must end long before the same render run to its end (the
@@ -292,9 +292,14 @@ class CancelTest(TempDirTest):
             "import ctvdb, os, signal, threading, time\n"
             f"scan = ctvdb.open({self.path!r}, no_cache=True)\n"
             "frame = dict(mode='dvr-shaded', size=(2048, 2048), step=0.25)\n"
-            "t0 = time.perf_counter()\n"
-            "ctvdb.render(scan, **frame)\n"
-            "whole = time.perf_counter() - t0\n"
+            "def timed():\n"
+            "    t0 = time.perf_counter()\n"
+            "    ctvdb.render(scan, **frame)\n"
+            "    return time.perf_counter() - t0\n"
+            "whole = timed()\n"
+            "if whole < 1.0:  # a faster machine: finer steps, for a frame of over a second\n"
+            "    frame['step'] *= max(whole, 0.05) / 1.2\n"
+            "    whole = timed()\n"
             "started = threading.Event()\n"
             "def ctrl_c():\n"
             "    started.wait()\n"
