@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -9,7 +10,12 @@
 namespace ctvdb::io {
 namespace {
 std::mutex gDrawMutex;
-}
+std::atomic<bool> gCancelRequested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+}  // namespace
+
+void requestCancel() noexcept { gCancelRequested.store(true, std::memory_order_relaxed); }
+bool cancelRequested() noexcept { return gCancelRequested.load(std::memory_order_relaxed); }
 
 bool progressEnabled() {
   const char* quiet = std::getenv("CTVDB_QUIET");
@@ -24,6 +30,7 @@ void ProgressBar::start(const char* name) {
 }
 
 bool ProgressBar::wasInterrupted(int percent) {
+  if (cancelRequested()) return true;
   if (!enabled_ || percent < 0) return false;
   if (percent > 100) percent = 100;
   if (percent <= shown_.load(std::memory_order_relaxed)) return false;

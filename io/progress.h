@@ -21,8 +21,14 @@ struct Cancelled : std::exception {
   const char* what() const noexcept override { return "cancelled"; }
 };
 
-// A progress bar on stderr, shown only for work that runs longer than a second.
-// Thread-safe: wasInterrupted may be called from TBB workers.
+// Ctrl-C on the command line (ui/cli/main.cpp): requestCancel(), async-signal-safe, makes every
+// ProgressBar's wasInterrupted say stop from then on, so the work ends at its next check with
+// io::Cancelled and its outputs are never half-written (io/atomic_file.h).
+void requestCancel() noexcept;
+bool cancelRequested() noexcept;
+
+// A progress bar on stderr, shown only for work that runs longer than a second; it says stop once
+// requestCancel() was called. Thread-safe: wasInterrupted may be called from TBB workers.
 class ProgressBar : public Interrupter {
  public:
   explicit ProgressBar(bool enabled = true) : enabled_(enabled) {}

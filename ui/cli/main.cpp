@@ -2,8 +2,11 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "io/input_error.h"
@@ -18,6 +21,29 @@ extern "C" {
 const char* malloc_conf = "thp:always,metadata_thp:auto";
 }
 
+namespace {
+
+// The first Ctrl-C (or SIGTERM) asks the work to stop at its next check (io::requestCancel): the
+// command ends with "cancelled", exit code 130 and no output half-written. The handler is then
+// the default again, so a second one ends the process at once.
+void onInterrupt(int) {
+  ctvdb::io::requestCancel();
+  static const char kMessage[] = "\ninterrupted: stopping at the next check (Ctrl-C again to quit at once)\n";
+  [[maybe_unused]] const auto written = ::write(2, kMessage, sizeof(kMessage) - 1);
+}
+
+void cancelOnInterrupt() {
+  struct sigaction action;
+  std::memset(&action, 0, sizeof(action));
+  action.sa_handler = onInterrupt;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"ctvdb " CTVDB_VERSION ": industrial CT scans in OpenVDB trees: pores, histograms, rendering"};
   app.set_version_flag("--version", std::string("ctvdb ") + CTVDB_VERSION);
@@ -28,6 +54,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] {
     if (threads > 0)
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    if (!app.got_subcommand("view")) cancelOnInterrupt();  // the viewer quits on Ctrl-C as before
   });
   ctvdb::cli::addInfoCommand(app);
   ctvdb::cli::addConvertCommand(app);
