@@ -1,6 +1,6 @@
 // Ctrl-C on the command line (ui/cli/main.cpp): the first SIGINT (or SIGTERM) asks the work to
-// stop at its next check; the command says so, ends with "cancelled" and exit code 130, and
-// writes nothing. The job is a render of half a minute on two cores (a few seconds on many), so
+// stop at its next check; the command says so, ends with "cancelled" and exit code 128 + the
+// signal (130, 143), and writes nothing. The job is a render of half a minute on two cores (a few seconds on many), so
 // the signal, sent once the process has installed its handler, always falls within the work: if
 // the work did not stop, the PNG would be written and the exit code 0.
 #include <gtest/gtest.h>
@@ -69,7 +69,7 @@ Interrupted runAndInterrupt(const std::string& args, int sig, const std::string&
   return r;
 }
 
-TEST(CtrlC, StopsALongCommandWithExitCode130AndNothingWritten) {
+TEST(CtrlC, StopsALongCommandWithExitCode128PlusTheSignalAndNothingWritten) {
   TempDir scanDir, outDir;
   const std::string scan = scanDir.file("casting.mhd");
   ASSERT_EQ(runCtvdb("phantom " + scan + " --dims 128 128 128 --seed 4").exitCode, 0);
@@ -77,7 +77,7 @@ TEST(CtrlC, StopsALongCommandWithExitCode130AndNothingWritten) {
   const std::string render = "render " + scan + " --no-cache --size 4096 4096 --step 0.1 --out " + png;
   for (int sig : {SIGINT, SIGTERM}) {
     const Interrupted r = runAndInterrupt(render, sig, scanDir.file("stderr.txt"));
-    EXPECT_EQ(r.exitCode, 130) << "signal " << sig << ": " << r.err;
+    EXPECT_EQ(r.exitCode, sig == SIGINT ? 130 : 143) << "signal " << sig << ": " << r.err;
     EXPECT_NE(r.err.find("interrupted: stopping at the next check (Ctrl-C again to quit at once)"), std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("\ncancelled\n"), std::string::npos) << r.err;

@@ -23,10 +23,15 @@ const char* malloc_conf = "thp:always,metadata_thp:auto";
 
 namespace {
 
+// The signal that cancelled the work, 0 if none.
+volatile std::sig_atomic_t gInterruptedBy = 0;
+
 // The first Ctrl-C (or SIGTERM) asks the work to stop at its next check (io::requestCancel): the
-// command ends with "cancelled", exit code 130 and no output half-written. The handler is then
-// the default again, so a second one ends the process at once.
-void onInterrupt(int) {
+// command ends with "cancelled", exit code 128 + the signal (130 for Ctrl-C, 143 for SIGTERM) and
+// no output half-written. The handler is then the default again, so a second one ends the
+// process at once.
+void onInterrupt(int sig) {
+  gInterruptedBy = sig;
   ctvdb::io::requestCancel();
   static const char kMessage[] = "\ninterrupted: stopping at the next check (Ctrl-C again to quit at once)\n";
   [[maybe_unused]] const auto written = ::write(2, kMessage, sizeof(kMessage) - 1);
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
     return 3;
   } catch (const ctvdb::io::Cancelled&) {
     std::fprintf(stderr, "\ncancelled\n");
-    return 130;
+    return 128 + (gInterruptedBy ? static_cast<int>(gInterruptedBy) : SIGINT);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nerror: %s\n", e.what());
     return 1;
