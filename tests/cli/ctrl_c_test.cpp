@@ -36,11 +36,6 @@ bool catches(pid_t pid, int sig, const std::string& name) {
   return procName == name && (caught >> (sig - 1) & 1) != 0;
 }
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 struct Interrupted {
   int exitCode = -1;  // -1: ended by a signal, or never caught it
   std::string err;
@@ -65,7 +60,7 @@ Interrupted runAndInterrupt(const std::string& args, int sig, const std::string&
   int status = 0;
   ::waitpid(pid, &status, 0);
   if (ready && WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
-  r.err = readAll(errPath);
+  r.err = readText(errPath);
   return r;
 }
 
