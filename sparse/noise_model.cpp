@@ -19,6 +19,7 @@ struct BlockNoise {
   double mean = 0;
   double robustSigma = 0;  // 1.4826 x the median absolute residual
   double squares = 0;
+  double trendSpan = 0;    // the fitted linear trend's change across the block, its steepest axis
   std::array<std::array<double, kNoiseMaxLag + 1>, 3> lagProducts{};
   bool measured = false;
 };
@@ -32,6 +33,38 @@ class PureMaterial {
     lo_ = air + 0.1 * (material - air);
     const int next = levels.mainMaterial;  // the threshold above the main material, if any
     hi_ = next < static_cast<int>(levels.thresholds.size()) ? levels.thresholds[next] : material + (material - air);
+    material_ = material;
+    gap_ = material - air;
+    sigma_ = levels.noiseSigma;
+  }
+  // Whether the test of every voxel picks the quieter blocks: once the lower bound lies within
+  // 3.5 sigma (the histogram's) of the material, a pure block fails it whenever one of its 512
+  // voxels is a little low, so the blocks that pass are those with less noise.
+  bool picksQuietBlocks() const { return material_ - lo_ < 3.5 * sigma_; }
+  // Blocks that may be pure material however noisy: their largest value at least the material's
+  // level (a pure block's is about 3 sigma above it; below only with chance 2^-512). No bound
+  // above: noise that reaches the next material's threshold would again keep the quieter blocks,
+  // and a block holding a denser material fails isMaterial's mean or trend.
+  bool mayBePure(std::int64_t b) const { return stats_.maxValue[b] >= material_; }
+  // A measured block of the main material by its mean and trend, which for Gaussian noise are
+  // independent of its residual, so the choice does not bias the noise: the mean within 10 % of
+  // the air-material gap of `level` (cupping moves it a few per cent; a tenth of the block in
+  // air moves it 10 %), the trend across the block within 15 % of the gap (a face of the block
+  // in air makes one of about half the gap).
+  bool isMaterial(const BlockNoise& n, double level) const {
+    return std::abs(n.mean - level) <= 0.1 * gap_ && n.trendSpan <= 0.15 * gap_;
+  }
+  // The material's level from the measured blocks: the median mean of those above the midpoint
+  // of air and material. The histogram's peak will not do: where the noise is this strong the
+  // air's flank lifts the material's peak above the material's level (by 3400 of a 13000 gap at
+  // 60 views), further than the window of isMaterial.
+  double levelOf(const std::vector<BlockNoise>& noise) const {
+    std::vector<double> means;
+    for (const auto& n : noise)
+      if (n.measured && n.mean >= material_ - 0.5 * gap_) means.push_back(n.mean);
+    if (means.empty()) return material_;
+    std::nth_element(means.begin(), means.begin() + static_cast<std::ptrdiff_t>(means.size() / 2), means.end());
+    return means[means.size() / 2];
   }
   // neighbours: 26 (the block and all around it), 6 (its faces) or 0 (the block alone).
   bool operator()(std::int64_t bx, std::int64_t by, std::int64_t bz, int neighbours) const {
@@ -50,12 +83,13 @@ class PureMaterial {
 
  private:
   const LeafStats& stats_;
-  double lo_ = 0, hi_ = 0;
+  double lo_ = 0, hi_ = 0, material_ = 0, gap_ = 0, sigma_ = 0;
 };
 
 // The residual of a full 8^3 block after its mean and linear trend (least squares; the centred
-// coordinates of a full block are orthogonal, so each slope is one sum).
-void blockResidual(const double* v, double* r) {
+// coordinates of a full block are orthogonal, so each slope is one sum); returns the trend's
+// change across the block along its steepest axis.
+double blockResidual(const double* v, double* r) {
   double mean = 0, slope[3] = {0, 0, 0};
   for (int o = 0; o < 512; ++o) {
     const int c[3] = {o >> 6, (o >> 3) & 7, o & 7};
@@ -68,6 +102,7 @@ void blockResidual(const double* v, double* r) {
     const int c[3] = {o >> 6, (o >> 3) & 7, o & 7};
     r[o] = v[o] - mean - slope[0] * (c[0] - 3.5) - slope[1] * (c[1] - 3.5) - slope[2] * (c[2] - 3.5);
   }
+  return 7.0 * std::max({std::abs(slope[0]), std::abs(slope[1]), std::abs(slope[2])});
 }
 
 BlockNoise measureBlock(const double* r) {
@@ -112,9 +147,10 @@ void measureWindow(const GridT& grid, const VolumeInfo& info, const std::array<s
       const auto* data = leaf->buffer().data();
       double sum = 0;
       for (int o = 0; o < 512; ++o) sum += v[o] = info.toValue(static_cast<double>(data[o]));
-      blockResidual(v, r);
+      const double trendSpan = blockResidual(v, r);
       out[i] = measureBlock(r);
       out[i].mean = sum / 512.0;
+      out[i].trendSpan = trendSpan;
     }
   });
 }
@@ -146,6 +182,35 @@ void measureSelected(ScanChunks& chunks, const ChunkPlan& plan, const std::array
 std::int64_t latticeStride(const std::array<std::int64_t, 3>& nb) {
   const double blocks = static_cast<double>(nb[0]) * static_cast<double>(nb[1]) * static_cast<double>(nb[2]);
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(std::cbrt(blocks / 65536.0))));
+}
+
+// The blocks to measure on the lattice of stride s, whole (inside the scan), in block order: pure
+// by their voxels, with pure face neighbours where there are enough of those (thin parts have
+// few), else the block alone; or, where that test picks the quieter blocks, every block that may
+// be pure, to be chosen by its mean and trend once read (PureMaterial::isMaterial).
+std::vector<std::int64_t> latticeBlocks(const VolumeInfo& info, const LeafStats& stats, std::int64_t s,
+                                        const PureMaterial& pure) {
+  const auto& nb = stats.blocks;
+  std::vector<std::int64_t> blocks;
+  auto collect = [&](auto&& keep) {
+    blocks.clear();
+    for (std::int64_t bz = s / 2; bz < nb[2]; bz += s)
+      for (std::int64_t by = s / 2; by < nb[1]; by += s)
+        for (std::int64_t bx = s / 2; bx < nb[0]; bx += s) {
+          const bool whole = (bx + 1) * 8 <= info.scan.dims[0] && (by + 1) * 8 <= info.scan.dims[1] &&
+                             (bz + 1) * 8 <= info.scan.dims[2];
+          if (whole && keep(bx, by, bz)) blocks.push_back(stats.index(bx, by, bz));
+        }
+  };
+  if (pure.picksQuietBlocks()) {
+    collect([&](std::int64_t bx, std::int64_t by, std::int64_t bz) { return pure.mayBePure(stats.index(bx, by, bz)); });
+    return blocks;
+  }
+  for (const int neighbours : {6, 0}) {
+    collect([&](std::int64_t bx, std::int64_t by, std::int64_t bz) { return pure(bx, by, bz, neighbours); });
+    if (blocks.size() >= kEnoughBlocks) break;
+  }
+  return blocks;
 }
 
 void pool(NoiseModel& model, const std::vector<std::int64_t>& measuredBlocks, const std::vector<BlockNoise>& noise,
@@ -233,21 +298,8 @@ NoiseModel measureNoise(ScanChunks& chunks, const ChunkPlan& plan, const LeafSta
   model.blockStride = latticeStride(nb);
   const std::int64_t s = model.blockStride;
   const PureMaterial pure(stats, levels);
-  // The lattice's pure blocks that are whole (inside the scan), in block order: with pure
-  // neighbours all around where there are enough of those (thin parts have few), else faces,
-  // else the block alone.
-  std::vector<std::int64_t> blocks;
-  for (const int neighbours : {6, 0}) {
-    blocks.clear();
-    for (std::int64_t bz = s / 2; bz < nb[2]; bz += s)
-      for (std::int64_t by = s / 2; by < nb[1]; by += s)
-        for (std::int64_t bx = s / 2; bx < nb[0]; bx += s) {
-          const bool whole = (bx + 1) * 8 <= info.scan.dims[0] && (by + 1) * 8 <= info.scan.dims[1] &&
-                             (bz + 1) * 8 <= info.scan.dims[2];
-          if (whole && pure(bx, by, bz, neighbours)) blocks.push_back(stats.index(bx, by, bz));
-        }
-    if (blocks.size() >= kEnoughBlocks) break;
-  }
+  const std::vector<std::int64_t> blocks = latticeBlocks(info, stats, s, pure);
+  model.blocksByMean = pure.picksQuietBlocks();
   std::vector<BlockNoise> noise(blocks.size());
   if (progress) progress->start("Measuring the noise");
   if (!chunks.inMemory() && chunks.complete()) {
@@ -262,6 +314,10 @@ NoiseModel measureNoise(ScanChunks& chunks, const ChunkPlan& plan, const LeafSta
         visitGrid(window, [&](const auto& grid) { measureWindow(grid, info, nb, blocks, first, next, noise); });
       if (sub && sub->wasInterrupted(100)) throw io::Cancelled();
     });
+  }
+  if (model.blocksByMean) {
+    const double level = pure.levelOf(noise);
+    for (auto& n : noise) n.measured = n.measured && pure.isMaterial(n, level);
   }
   pool(model, blocks, noise, nb);
   if (progress) progress->end();

@@ -11,7 +11,12 @@
 // blocks so that at most ~65 000 are read. In each, the residual after the block's mean and linear
 // trend (cupping, beam hardening) gives the variance and the lag products; blocks whose robust
 // spread (1.4826 MAD) is more than 1.5x from the median block's hold structure, not noise, and are
-// left out. So noise strong enough to cross the ISO levels does not bias the choice of blocks.
+// left out. Where noise crosses the ISO-10 level so often that the test of every voxel would keep
+// only the quieter blocks (the lower bound within 3.5 histogram sigma of the material), every
+// lattice block that may be material is read instead, and those whose mean lies within 10 % of
+// the air-material gap of the material's level and whose trend is flat (within 15 %) are kept:
+// for Gaussian noise the mean and the trend are independent of the residual, so that choice does
+// not bias the noise either.
 // Deterministic: per-block sums, merged in block order. No OpenVDB in this header.
 #pragma once
 #include <array>
@@ -35,6 +40,10 @@ struct NoiseModel {
   std::array<std::array<double, kNoiseMaxLag + 1>, 3> autocorrelation{};
   double correlationVolume = 1.0;  // voxels per independent sample, >= 1
   std::int64_t measuredBlocks = 0;
+  // How the blocks were chosen: false, by their voxels (all between the air-material ISO-10 level
+  // and the next material); true, where noise crosses those levels so often that the voxel test
+  // would pick the quieter blocks, by their means and trends once read.
+  bool blocksByMean = false;
   std::int64_t blockStride = 1;    // the sampling lattice, in blocks along each axis
   std::array<std::int64_t, 3> tiles{0, 0, 0};
   std::vector<float> tileSigma;  // per tile, 0 where no block was measured

@@ -189,6 +189,7 @@ nlohmann::json poreSignificanceJson(const PoreSearch& search) {
   const NoiseModel& n = settings.pores.noise;
   return {{"noise_sigma", settings.pores.noiseSigma},
           {"noise_blocks", n.measuredBlocks},
+          {"noise_blocks_chosen_by", n.blocksByMean ? "mean" : "voxels"},
           {"noise_autocorrelation", n.autocorrelation},
           {"correlation_volume", n.correlationVolume},
           {"noise_clusters_bright", search.null.brightSignificance.size()},

@@ -18,11 +18,13 @@ std::string PoreSearch::describe() const {
   const NoiseModel& n = settings.pores.noise;
   char buf[768];
   std::snprintf(buf, sizeof(buf),
-                "noise: sigma %.4g from %lld homogeneous blocks, correlation %.2f/%.2f/%.2f (lag 1 x/y/z), "
+                "noise: sigma %.4g from %lld homogeneous blocks%s, correlation %.2f/%.2f/%.2f (lag 1 x/y/z), "
                 "%.2f voxels per independent sample; null: %zu bright clusters, %zu surface specks (%lld deeper than "
                 "%.2g sigma or more significant than %.2g left out as structure); "
                 "%lld candidates; significance cut %.3g sigma (%s); expected false pores: %.2g",
-                n.sigma, static_cast<long long>(n.measuredBlocks), n.autocorrelation[0][1], n.autocorrelation[1][1],
+                n.sigma, static_cast<long long>(n.measuredBlocks),
+                n.blocksByMean ? " (chosen by their means: the noise crosses the ISO levels)" : "",
+                n.autocorrelation[0][1], n.autocorrelation[1][1],
                 n.autocorrelation[2][1], n.correlationVolume, null.brightSignificance.size(),
                 null.speckSignificance.size(), static_cast<long long>(null.structures), null.maxNoiseDepth,
                 null.maxNoiseSignificance,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -50,7 +51,8 @@ Scan noisyCube(double sigma, int taps, double gradient, std::uint32_t seed = 7) 
         for (int t = 0; t < taps; ++t) noise += white[static_cast<std::size_t>((z * kN + y) * n + x + t)];
         const bool inside = x >= 4 && y >= 4 && z >= 4 && x < kN - 4 && y < kN - 4 && z < kN - 4;
         const double value = (inside ? kMaterial + gradient * (z - kN / 2) : kAir) + scale * noise;
-        v[static_cast<std::size_t>((z * kN + y) * kN + x)] = static_cast<std::uint16_t>(std::lround(value));
+        v[static_cast<std::size_t>((z * kN + y) * kN + x)] =
+            static_cast<std::uint16_t>(std::clamp<long>(std::lround(value), 0, 65535));
       }
   io::ScanInfo info;
   info.dims = {kN, kN, kN};
@@ -72,6 +74,21 @@ TEST(NoiseModel, WhiteNoiseSigmaAndNoCorrelation) {
   EXPECT_NEAR(m.sigma, 900, 900 * 0.03);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.autocorrelation[a][1], 0.0, 0.05) << "axis " << a;
   EXPECT_LT(m.correlationVolume, 1.2);
+  EXPECT_FALSE(m.blocksByMean);  // far from the ISO levels: every voxel of a block tells
+}
+
+TEST(NoiseModel, NoiseThatCrossesTheIsoLevelsIsStillMeasured) {
+  // sigma 0.4 of the air-material gap: every block of the cube holds a voxel below the voxel
+  // test's lower bound (air + 10 % of the gap, 2.5 sigma below the material), so that test keeps
+  // no block at all and the scan would have no noise model. Chosen by their means and trends, the
+  // blocks measure the noise put in.
+  const Scan s = noisyCube(8000, 1, 0);
+  const sparse::NoiseModel m = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
+  EXPECT_TRUE(m.blocksByMean) << s.levels.describe();
+  EXPECT_GE(m.measuredBlocks, 150);  // of the 216 blocks wholly inside the cube
+  EXPECT_NEAR(m.sigma, 8000, 8000 * 0.03);
+  EXPECT_NEAR(m.level, kMaterial, 200);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.autocorrelation[a][1], 0.0, 0.05) << "axis " << a;
 }
 
 TEST(NoiseModel, BlurredNoiseIsCorrelatedAlongItsAxis) {
