@@ -17,7 +17,8 @@ CandidateLevels baseLevels(const PoreOptions& options, const FeatureSize& featur
 
 // The level (in sigma) that Gaussian noise reaches in none of `samples` independent samples but
 // with chance 0.001, plus one sigma: the deepest voxel noise leaves (samples = voxels), or the
-// largest significance a noise cluster reaches (samples = voxels / the correlation volume).
+// excursion beyond a candidate's least significance that a noise cluster reaches (samples =
+// voxels / the correlation volume).
 double noiseLimit(double samples) {
   const double p = 1e-3 / std::max(samples, 1.0);
   double lo = 0, hi = 40;  // Q(x) = p by bisection
@@ -82,7 +83,13 @@ NullSample measureNull(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
   out.brightCandidates = static_cast<std::int64_t>(brights.regions.size());
   const double voxels = static_cast<double>(chunks.header().scan().voxelCount());
   out.maxNoiseDepth = noiseLimit(voxels);
-  out.maxNoiseSignificance = noiseLimit(voxels / std::max(1.0, options.noise.correlationVolume));
+  // Every voxel of a candidate lies at least delta = (M - T) / sigma below the material, so even
+  // the smallest noise cluster (k voxels, k / V_c independent samples) starts at delta sqrt(k /
+  // V_c); noise reaches the Gaussian excursion of the scan's independent samples beyond that.
+  const double vc = std::max(1.0, options.noise.correlationVolume);
+  const double delta = options.noise.sigma > 0 ? std::max(0.0, (M - T) / options.noise.sigma) : 0.0;
+  out.maxNoiseSignificance =
+      noiseLimit(voxels / vc) + delta * std::sqrt(static_cast<double>(settings.features.minSize) / vc);
   out.brightSignificance = noiseSignificances(measureCandidates(chunks, plan, brights, levels, options.noise, progress),
                                               out.maxNoiseDepth, out.maxNoiseSignificance, false, out.structures);
 

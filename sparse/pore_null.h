@@ -14,9 +14,12 @@
 // cluster that is real structure (a denser inclusion, a loose particle in the air, an edge of
 // the part) would make every pore look like noise: one whose deepest voxel lies further below its
 // background than Gaussian noise reaches in the whole scan (Q^-1(0.001 / N) + 1 sigmas, N the
-// voxel count: 6.4 at 64^3, 7.6 at 2048^2 x 1000), or whose significance is higher than noise
-// reaches in the scan's N / V_c independent samples (the same formula), is structure, not noise,
-// and left out.
+// voxel count: 6.4 at 64^3, 7.6 at 2048^2 x 1000), or whose significance lies further above the
+// least a candidate can have (delta sqrt(k / V_c): k the smallest candidate's voxels, each at
+// least delta = (M - T) / sigma deep) than noise reaches in the scan's N / V_c independent
+// samples (the same formula), is structure, not noise, and left out. Without that floor a very
+// noisy scan's noise clusters (candidates of 20+ voxels, 8-12 sigma) would be cut from the
+// null's tail and let through as pores (README, Validation, beyond the presets).
 #pragma once
 #include <vector>
 
