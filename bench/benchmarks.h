@@ -41,6 +41,8 @@ struct PoreAccuracyBenchArgs {
   std::vector<std::int64_t> dims{128, 128, 128};
   int seeds = 2;                                            // per noise level
   std::vector<std::string> presets{"low", "medium", "high"};  // CT noise levels (io/ct_scan_options.h)
+  double photons = 0;                                       // > 0: overrides the presets' photon counts
+  int views = 0;                                            // > 0: overrides the views (360)
   bool analytic = false;                                    // the analytic phantom instead of CT scans
   double noise = 900.0;                                     // its noise sigma
   int connectivity = 6;                                     // 6 or 26

@@ -206,10 +206,20 @@ void benchPoreAccuracy(const PoreAccuracyBenchArgs& a) {
   if (a.analytic) return benchAnalytic(a);
   std::vector<Level> levels;
   for (const auto& preset : a.presets) {
-    const auto ct = io::ctPreset(preset);
+    auto ct = io::ctPreset(preset);
     if (!ct) throw io::InputError("--ct-preset", "unknown preset \"" + preset + "\" (low, medium, high)");
     Level level;
     level.name = "CT reconstruction, preset " + preset;
+    if (a.photons > 0) {
+      ct->photons = a.photons;
+      char photons[32];
+      std::snprintf(photons, sizeof(photons), ", %g photons", a.photons);
+      level.name += photons;
+    }
+    if (a.views > 0) {
+      ct->views = a.views;
+      level.name += ", " + std::to_string(a.views) + " views";
+    }
     std::printf("%s:\n", level.name.c_str());
     for (int seed = 1; seed <= a.seeds; ++seed) {
       io::PhantomOptions o;

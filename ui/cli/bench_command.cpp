@@ -45,6 +45,11 @@ void addPoreBenches(CLI::App& benches) {
   accuracy->add_option("--dims", acc->dims, "Phantom dims X Y Z (default 128 128 128)")->expected(3)->allow_extra_args(false);
   accuracy->add_option("--seeds", acc->seeds, "Scans per noise level (seeds 1..N, default 2)")->check(CLI::PositiveNumber);
   accuracy->add_option("--ct-preset", acc->presets, "Noise levels (default low medium high)");
+  accuracy->add_option("--photons", acc->photons,
+                       "Photons per pixel per view for every preset (default: the presets'; fewer: noisier than they are)")
+      ->check(CLI::PositiveNumber);
+  accuracy->add_option("--views", acc->views, "Views over 360 degrees for every preset (default 360; fewer: streaks, more noise)")
+      ->check(CLI::Range(16, 100000));
   accuracy->add_flag("--analytic", acc->analytic, "Score the analytic phantom (noise added to a clean volume) instead");
   accuracy->add_option("--noise", acc->noise, "With --analytic: noise sigma in grey values");
   accuracy->add_option("--connectivity", acc->connectivity, "6 or 26")->check(CLI::IsMember({6, 26}));
