@@ -25,8 +25,11 @@ struct MaterialLevels {
 };
 
 // Peaks of the smoothed 1D histogram that hold at least 0.2 % of the voxels and stand out of
-// the valley to their neighbours. Air and the main material are the pair of peaks with the
-// largest sqrt(mass * mass) * separation; with a single peak, Otsu's threshold splits it in two.
+// the valley to their neighbours (below 0.6 of the lower peak, or for two populations of 2 %
+// each 5 % and 5 counting sigma below it); a first bin that only holds a clamped low tail is no
+// peak. Air and the main material are the pair of peaks with the largest sqrt(mass * mass) *
+// separation; with a single peak, Otsu's threshold splits it in two, the levels its classes'
+// means. The noise sigma is the main peak's half width at half maximum on its narrower side.
 MaterialLevels findMaterialLevels(const Histograms& histograms);
 
 }  // namespace ctvdb::sparse
