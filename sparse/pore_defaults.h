@@ -21,6 +21,10 @@ struct PoreSettings {
   double expectedFalsePores = 0.5;
   double significanceFloor = 3.0;
   std::string explanation;  // how each default was chosen, for the log
+  // Whether searchPores may re-level the material, the pore threshold and the candidates' minimum
+  // from the noise model (relevelFromNoise); false once a threshold or a minimum is given.
+  bool relevel = true;
+  std::string relevelled;  // what relevelFromNoise changed, for the log; "" when nothing
 };
 
 // Candidates: regions below the pore threshold (midway between air and the main material) of
@@ -31,6 +35,16 @@ struct PoreSettings {
 // scan, whichever is larger.
 PoreSettings derivePoreSettings(const Histograms& histograms, std::int64_t voxelCount);
 
+// Where the noise is so strong that the noise model chose its blocks by their means
+// (NoiseModel::blocksByMean), the histogram's material peak can lie far off the material's
+// level: the air's flank moves it (3400 above it at 60 views of the CT phantom, whose gap is
+// 13000; 3000 below it in a 256 x 256 x 192 one, whose thick walls cup). There, when the blocks'
+// mean lies more than 10 % of the gap from the peak, the material level becomes that mean, the
+// pore threshold midway between it and the air; and there the candidates' minimum is derived
+// again with the measured sigma (the histogram's, off the peak's half width, is 20 % high in such
+// a thick part). Nothing changes elsewhere, or when `relevel` is false.
+void relevelFromNoise(PoreSettings& settings, const NoiseModel& noise, std::int64_t voxelCount);
+
 // --threshold: the pores' surface, as its fraction of the way from the gas level to the local
 // material level, (T - air) / (material - air); each pore's voxels, volume and shape are measured
 // at that local threshold. The candidates stay those of the derived threshold, and each is judged
@@ -39,6 +53,7 @@ PoreSettings derivePoreSettings(const Histograms& histograms, std::int64_t voxel
 // follows the threshold. When the threshold also moved the candidates, the noisiest simulated
 // level's derived cut rose with the noise it let in; when it also moved the judgement, its count
 // moved by -4.8 % / -5.7 % at -5 % / +5 % of the gap (README: Validation).
+// Also turns off relevelFromNoise: the threshold is given against these levels.
 void setPoreThreshold(PoreSettings& settings, double threshold);
 
 }  // namespace ctvdb::sparse

@@ -30,7 +30,7 @@ std::string PoreSearch::describe() const {
                 null.maxNoiseSignificance,
                 static_cast<long long>(candidates), minSignificance,
                 minSignificanceDerived ? "derived" : "given", expectedFalsePores);
-  return buf;
+  return settings.relevelled.empty() ? std::string(buf) : settings.relevelled + "\n" + buf;
 }
 
 PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStats& stats, PoreSettings settings,
@@ -44,6 +44,7 @@ PoreSearch searchPores(ScanChunks& chunks, const ChunkPlan& plan, const LeafStat
   };
   PoreOptions& options = settings.pores;
   options.noise = measureNoise(chunks, plan, stats, settings.levels, progress);
+  relevelFromNoise(settings, options.noise, chunks.header().scan().voxelCount());
   stage("noise");
   if (options.noise.sigma > 0) options.noiseSigma = options.noise.sigma;
   options.minSignificance = -std::numeric_limits<double>::infinity();

@@ -321,6 +321,49 @@ TEST(PoreDefaults, GivenThresholdSetsTheLocalIsoFractionNotTheCandidates) {
   EXPECT_NEAR(moved.pores.isoFraction, 0.02, 1e-12);
 }
 
+// Very noisy scans: the material level, the thresholds beside it and the candidates' minimum come
+// from the noise model's blocks where it chose them by their means and the histogram's peak lies
+// off their level (60 views of the CT phantom: 23405 against 20312); otherwise nothing moves.
+TEST(PoreDefaults, AVeryNoisyScanIsReLevelledFromTheNoiseModelsBlocks) {
+  sparse::PoreSettings s;
+  s.levels.peaks = {7000, 23400, 55000};
+  s.levels.thresholds = {15200, 39200};
+  s.levels.noiseSigma = 4500;
+  s.features.thresholds = s.levels.thresholds;
+  s.features.minSize = 3;
+  s.features.maxSize = 10240;
+  s.pores.materialLevel = 23400;
+  sparse::NoiseModel noise;
+  noise.blocksByMean = true;
+  noise.measuredBlocks = 300;
+  noise.level = 20000;
+  noise.sigma = 7900;
+  const std::int64_t voxels = 128 * 128 * 128;
+
+  sparse::PoreSettings given = s;
+  sparse::setPoreThreshold(given, 15200);  // a given threshold is against the histogram's levels
+  sparse::relevelFromNoise(given, noise, voxels);
+  EXPECT_EQ(given.levels.peaks[1], 23400);
+  EXPECT_TRUE(given.relevelled.empty());
+
+  sparse::NoiseModel quiet = noise;
+  quiet.blocksByMean = false;  // blocks chosen by their voxels: the histogram's levels hold
+  sparse::PoreSettings kept = s;
+  sparse::relevelFromNoise(kept, quiet, voxels);
+  EXPECT_EQ(kept.features.thresholds, s.features.thresholds);
+  EXPECT_EQ(kept.features.minSize, 3);
+
+  sparse::relevelFromNoise(s, noise, voxels);
+  EXPECT_EQ(s.levels.peaks[1], 20000);
+  EXPECT_EQ(s.pores.materialLevel, 20000);
+  EXPECT_DOUBLE_EQ(s.levels.thresholds[0], 13500);
+  EXPECT_DOUBLE_EQ(s.features.thresholds[0], 13500);
+  EXPECT_DOUBLE_EQ(s.features.thresholds[1], 37500);  // midway to the denser material
+  // p = Q(6500 / 7900) = 0.205: the smallest k with N p^k 6^(k-1) < 10^4 is 64 (6p > 1: the cap).
+  EXPECT_EQ(s.features.minSize, 64);
+  EXPECT_NE(s.relevelled.find("material 20000, pore threshold 13500"), std::string::npos) << s.relevelled;
+}
+
 // The .vdb for other tools: feature_size holds every voxel's tag, with a leaf only for the blocks
 // whose voxels differ (the part's surface, too-big air against too-big material, is tiles), and
 // pore_id each pore's id at exactly its voxels.
