@@ -125,39 +125,46 @@ TEST(NoiseModel, LocalSigmaAndFallback) {
 }
 
 TEST(NoiseModel, SameForChunksAndThreads) {
-  const Scan s = noisyCube(900, 3, 10);
-  const sparse::NoiseModel whole = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
-  const auto chunks = sparse::memoryChunks(s.volume);
-  for (std::int64_t layers : {1, 3}) {
-    const sparse::NoiseModel chunked =
-        sparse::measureNoise(*chunks, sparse::fixedChunkPlan(s.volume.info(), layers), s.analysis.stats, s.levels);
-    EXPECT_EQ(chunked.sigma, whole.sigma);
-    EXPECT_EQ(chunked.autocorrelation, whole.autocorrelation);
-    EXPECT_EQ(chunked.tileSigma, whole.tileSigma);
+  // Blocks chosen by their voxels (sigma 900) and by their means (sigma 8000).
+  for (const double sigma : {900.0, 8000.0}) {
+    const Scan s = noisyCube(sigma, 3, 10);
+    const sparse::NoiseModel whole = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
+    EXPECT_EQ(whole.blocksByMean, sigma > 1000);
+    const auto chunks = sparse::memoryChunks(s.volume);
+    for (std::int64_t layers : {1, 3}) {
+      const sparse::NoiseModel chunked =
+          sparse::measureNoise(*chunks, sparse::fixedChunkPlan(s.volume.info(), layers), s.analysis.stats, s.levels);
+      EXPECT_EQ(chunked.sigma, whole.sigma) << "sigma " << sigma;
+      EXPECT_EQ(chunked.level, whole.level);
+      EXPECT_EQ(chunked.autocorrelation, whole.autocorrelation);
+      EXPECT_EQ(chunked.tileSigma, whole.tileSigma);
+    }
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const sparse::NoiseModel serial = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
+    EXPECT_EQ(serial.sigma, whole.sigma) << "sigma " << sigma;
+    EXPECT_EQ(serial.correlationVolume, whole.correlationVolume);
   }
-  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  const sparse::NoiseModel serial = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
-  EXPECT_EQ(serial.sigma, whole.sigma);
-  EXPECT_EQ(serial.correlationVolume, whole.correlationVolume);
 }
 
 // Out of core (a .vdb read with delayed loading, which has been read through), the lattice's
 // blocks are read in windows of just those blocks, a plan's window at a time: the same model.
 TEST(NoiseModel, OutOfCoreWindowsOfTheLatticesBlocksMeasureTheSame) {
-  const Scan s = noisyCube(900, 3, 10);
-  const sparse::NoiseModel whole = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
-  ASSERT_GT(whole.measuredBlocks, 40);
-  test::TempDir dir;
-  sparse::writeVolumeVdb(s.volume, dir.file("cube.vdb"), false);
-  auto file = sparse::vdbFileChunks(dir.file("cube.vdb"));
-  ASSERT_TRUE(file->complete());
-  // A window of 20 blocks: several windows for the lattice's blocks.
-  sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), 1);
-  plan.windowBytes = 20 * sparse::windowBytesPerBlock(file->header().info());
-  const sparse::NoiseModel chunked = sparse::measureNoise(*file, plan, s.analysis.stats, s.levels);
-  EXPECT_EQ(chunked.measuredBlocks, whole.measuredBlocks);
-  EXPECT_EQ(chunked.sigma, whole.sigma);
-  EXPECT_EQ(chunked.level, whole.level);
-  EXPECT_EQ(chunked.autocorrelation, whole.autocorrelation);
-  EXPECT_EQ(chunked.tileSigma, whole.tileSigma);
+  for (const double sigma : {900.0, 8000.0}) {  // blocks chosen by their voxels, and by their means
+    const Scan s = noisyCube(sigma, 3, 10);
+    const sparse::NoiseModel whole = sparse::measureNoise(s.volume, s.analysis.stats, s.levels);
+    ASSERT_GT(whole.measuredBlocks, 40);
+    test::TempDir dir;
+    sparse::writeVolumeVdb(s.volume, dir.file("cube.vdb"), false);
+    auto file = sparse::vdbFileChunks(dir.file("cube.vdb"));
+    ASSERT_TRUE(file->complete());
+    // A window of 20 blocks: several windows for the lattice's blocks.
+    sparse::ChunkPlan plan = sparse::fixedChunkPlan(file->header().info(), 1);
+    plan.windowBytes = 20 * sparse::windowBytesPerBlock(file->header().info());
+    const sparse::NoiseModel chunked = sparse::measureNoise(*file, plan, s.analysis.stats, s.levels);
+    EXPECT_EQ(chunked.measuredBlocks, whole.measuredBlocks);
+    EXPECT_EQ(chunked.sigma, whole.sigma);
+    EXPECT_EQ(chunked.level, whole.level);
+    EXPECT_EQ(chunked.autocorrelation, whole.autocorrelation);
+    EXPECT_EQ(chunked.tileSigma, whole.tileSigma);
+  }
 }
