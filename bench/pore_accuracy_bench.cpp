@@ -142,6 +142,7 @@ void runSeed(io::SliceSource& source, const io::PhantomSource& phantom, const Po
     if (k != 1) {
       sparse::PoreSettings moved = settingsFor(an, v, a.connectivity);
       sparse::setPoreThreshold(moved, moved.features.thresholds[0] + (k - 1) * a.thresholdShift * (M - A));
+      moved.relevel = true;  // the surface's fraction of the gap moved, the detection re-levelled as the derived run's
       pores = sparse::searchPores(v, an.stats, moved).pores;
     }
     level.porosity[k] += sparse::partPorosity(all.features, pores, v.scan()).porosityPercent;
