@@ -37,10 +37,7 @@ void checkArgs(const PoreArgs& a) {
 sparse::PoreSettings settingsFor(const sparse::ScanAnalysis& analysis, std::int64_t voxels, const PoreArgs& a) {
   sparse::PoreSettings s = sparse::derivePoreSettings(analysis.histograms, voxels);
   if (a.threshold) sparse::setPoreThreshold(s, *a.threshold);
-  if (a.minVoxels) {
-    s.features.minSize = *a.minVoxels;
-    s.relevel = false;  // a given minimum is kept
-  }
+  if (a.minVoxels) sparse::setMinPoreVoxels(s, *a.minVoxels);
   if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
   else s.features.maxSize = std::max(s.features.maxSize, s.features.minSize);  // a given minimum raises the derived maximum
   s.features.connectivity26 = a.connectivity == 26;

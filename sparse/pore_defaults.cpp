@@ -54,6 +54,11 @@ void setPoreThreshold(PoreSettings& s, double threshold) {
   s.relevel = false;
 }
 
+void setMinPoreVoxels(PoreSettings& s, std::int64_t voxels) {
+  s.features.minSize = voxels;
+  s.relevel = false;
+}
+
 void relevelFromNoise(PoreSettings& s, const NoiseModel& noise, std::int64_t voxelCount) {
   const int main = s.levels.mainMaterial;
   const double A = s.levels.peaks[0], M = s.levels.peaks[main];

@@ -56,4 +56,7 @@ void relevelFromNoise(PoreSettings& settings, const NoiseModel& noise, std::int6
 // Also turns off relevelFromNoise: the threshold is given against these levels.
 void setPoreThreshold(PoreSettings& settings, double threshold);
 
+// --min-pore-voxels: the candidates' minimum, kept as given (relevelFromNoise turned off).
+void setMinPoreVoxels(PoreSettings& settings, std::int64_t voxels);
+
 }  // namespace ctvdb::sparse

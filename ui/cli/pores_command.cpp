@@ -44,10 +44,7 @@ sparse::PoreSettings poreSettings(const PoreArgs& a, const sparse::Histograms& h
   sparse::PoreSettings s = sparse::derivePoreSettings(histograms, voxels);
   std::fprintf(stderr, "derived: %s\n", s.explanation.c_str());
   if (a.threshold) sparse::setPoreThreshold(s, *a.threshold);
-  if (a.minVoxels) {
-    s.features.minSize = *a.minVoxels;
-    s.relevel = false;  // a given minimum is kept
-  }
+  if (a.minVoxels) sparse::setMinPoreVoxels(s, *a.minVoxels);
   if (a.maxVoxels) s.features.maxSize = *a.maxVoxels;
   else s.features.maxSize = std::max(s.features.maxSize, s.features.minSize);  // a given minimum raises the derived maximum
   s.features.connectivity26 = a.connectivity == 26;
